@@ -1,0 +1,254 @@
+// Force elements, written once for any scalar type. Each element has
+//  - an energy V_e(t, x) (springs, contact elasticity, minus actuator work, holds), and
+//  - a dissipative generalized force D_e(t, x, xdot) (dampers, contact hysteresis,
+//    friction) that vanishes at xdot = 0,
+// so that the kernel's generalized force is f = -grad V + D and the static and dynamic
+// equilibria coincide. Slot layout: x[0..2] body A (or the circle's body), x[3..5] body B.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "orthograsp/detail/contact_geometry.hpp"
+#include "orthograsp/detail/joint_residuals.hpp"
+#include "orthograsp/model.hpp"
+
+namespace orthograsp::detail {
+
+// Gradient of a joint coordinate with respect to the 6 slot coordinates (closed form).
+template <class S>
+void joint_coordinate_gradient(const Joint& j, const S* x, S* grad) {
+  for (int k = 0; k < 6; ++k) grad[k] = S(0.0);
+  if (j.type == JointType::Revolute) {
+    grad[2] = S(-1.0);
+    grad[5] = S(1.0);
+    return;
+  }
+  const Pose<S> A(x), B(x + 3);
+  const Vec<S> u = A.rotate(j.axis);
+  const Vec<S> ra = A.rotate(j.a), rb = B.rotate(j.b);
+  const Vec<S> d = B.point(j.b) - A.point(j.a);
+  grad[0] = -u.x;
+  grad[1] = -u.y;
+  grad[2] = -dot(perp(ra), u) + dot(d, perp(u));
+  grad[3] = u.x;
+  grad[4] = u.y;
+  grad[5] = dot(perp(rb), u);
+}
+
+// Generalized force -c * coordinate_rate * grad(coordinate).
+template <class S>
+void add_coordinate_damper(const Joint& j, double c, const S* x, const S* xd, S* Q) {
+  if (c == 0.0) return;
+  S grad[6];
+  joint_coordinate_gradient(j, x, grad);
+  S rate = S(0.0);
+  for (int k = 0; k < 6; ++k) rate += grad[k] * xd[k];
+  for (int k = 0; k < 6; ++k) Q[k] -= c * rate * grad[k];
+}
+
+// One-sided stiff stop on a joint coordinate (dynamic model's stroke and angle limits).
+template <class S>
+S joint_stop_energy(const Joint& j, const S* x) {
+  if (j.stop_stiffness == 0.0) return S(0.0);
+  const S s = joint_coordinate(j, x);
+  if (s > j.upper) return 0.5 * j.stop_stiffness * (s - j.upper) * (s - j.upper);
+  if (s < j.lower) return 0.5 * j.stop_stiffness * (j.lower - s) * (j.lower - s);
+  return S(0.0);
+}
+template <class S>
+void joint_stop_dissipative(const Joint& j, const S* x, const S* xd, S* Q) {
+  if (j.stop_damping == 0.0) return;
+  const S s = joint_coordinate(j, x);
+  if (s > j.upper || s < j.lower) add_coordinate_damper(j, j.stop_damping, x, xd, Q);
+}
+
+inline bool hold_active(const ForceSpec& f, double t) { return t < f.release_time; }
+
+template <class S>
+S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
+  const ForceSpec& p = f.spec;
+  switch (f.type) {
+    case ForceType::JointSpringDamper: {
+      if (p.stiffness == 0.0) return S(0.0);
+      const S e = joint_coordinate(*joint, x) - p.rest;
+      return 0.5 * p.stiffness * e * e;
+    }
+    case ForceType::JointHold: {
+      if (!hold_active(p, t)) return S(0.0);
+      const S e = joint_coordinate(*joint, x) - p.rest;
+      return 0.5 * p.stiffness * e * e;
+    }
+    case ForceType::LinearSpringDamper: {
+      if (p.stiffness == 0.0) return S(0.0);
+      const Pose<S> A(x), B(x + 3);
+      const Vec<S> d = B.point(f.b) - A.point(f.a);
+      if (p.rest == 0.0) return 0.5 * p.stiffness * dot(d, d);  // smooth at zero length
+      const S e = norm(d) - p.rest;
+      return 0.5 * p.stiffness * e * e;
+    }
+    case ForceType::PointActuator: {
+      const Pose<S> A(x), B(x + 3);
+      return -(p.pressure.at(t) * p.area) * norm(B.point(f.b) - A.point(f.a));
+    }
+    case ForceType::ConstantForce: {
+      const Pose<S> A(x);
+      const Vec<S> pa = A.point(f.a);
+      return -(p.force.x() * pa.x + p.force.y() * pa.y);
+    }
+    case ForceType::ConstantTorque: return -p.torque * x[2];
+    case ForceType::BodyHold: {
+      if (!hold_active(p, t)) return S(0.0);
+      const Pose<S> A(x);
+      const Vec<S> e = A.point(f.a) - Vec<S>{S(p.target.x()), S(p.target.y())};
+      const S ea = x[2] - p.target_angle;
+      return 0.5 * p.stiffness * dot(e, e) + 0.5 * p.angular_stiffness * ea * ea;
+    }
+  }
+  return S(0.0);
+}
+
+template <class S>
+void force_dissipative(const Force& f, const Joint* joint, double t, const S* x, const S* xd, S* Q) {
+  const ForceSpec& p = f.spec;
+  switch (f.type) {
+    case ForceType::JointSpringDamper:
+      add_coordinate_damper(*joint, p.damping, x, xd, Q);
+      break;
+    case ForceType::JointHold:
+      if (hold_active(p, t)) add_coordinate_damper(*joint, p.damping, x, xd, Q);
+      break;
+    case ForceType::LinearSpringDamper: {
+      if (p.damping == 0.0) break;
+      const Pose<S> A(x), B(x + 3);
+      const Vec<S> pa = A.point(f.a), pb = B.point(f.b);
+      const Vec<S> d = pb - pa;
+      const Vec<S> vrel = point_velocity(B, xd + 3, f.b) - point_velocity(A, xd, f.a);
+      Vec<S> Fb;
+      if (value(dot(d, d)) > 1e-24) {
+        const S len = norm(d);
+        const S rate = dot(d, vrel) / len;
+        Fb = scale(d, -p.damping * rate / len);
+      } else {
+        Fb = scale(vrel, -p.damping);
+      }
+      add_point_force(B, pb, Fb, Q + 3);
+      add_point_force(A, pa, scale(Fb, -1.0), Q);
+      break;
+    }
+    case ForceType::BodyHold: {
+      if (!hold_active(p, t)) break;
+      const Pose<S> A(x);
+      const Vec<S> va = point_velocity(A, xd, f.a);
+      add_point_force(A, A.point(f.a), scale(va, -p.damping), Q);
+      Q[2] -= p.angular_damping * xd[2];
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+// ---- contact: circle (slot 0) against segment (slot 1) ---------------------------
+template <class S>
+CircleSegmentGeometry<S> contact_geometry(const Shape& circle, const Shape& segment, const S* x) {
+  const Pose<S> A(x), B(x + 3);
+  return circle_segment(A.point(circle.a), circle.radius, B.point(segment.a), B.point(segment.b));
+}
+
+template <class S>
+S contact_energy(const ContactPair& c, const Shape& circle, const Shape& segment, const S* x) {
+  const auto g = contact_geometry(circle, segment, x);
+  if (!(g.gap < 0.0)) return S(0.0);
+  const double n = c.law.exponent;
+  return c.law.stiffness * pow(-g.gap, n + 1.0) / (n + 1.0);
+}
+
+// Effective onset velocity: |approach velocity| floored (see ContactLaw).
+inline double effective_onset_velocity(const ContactLaw& law, double onset) {
+  return std::max(std::abs(onset), law.onset_velocity_floor);
+}
+
+// Normal and tangential components of the contact force on the circle, and the
+// quantities they come from. F_N includes elasticity; it is clamped at 0 (no pull).
+template <class S>
+struct ContactForce {
+  CircleSegmentGeometry<S> geometry;
+  S indentation, indentation_rate, tangential_velocity;
+  S normal_elastic, normal, tangential;
+};
+
+template <class S>
+ContactForce<S> contact_force(const ContactPair& c, const Shape& circle, const Shape& segment, double onset,
+                              const S* x, const S* xd) {
+  ContactForce<S> r;
+  r.geometry = contact_geometry(circle, segment, x);
+  const auto& g = r.geometry;
+  const Pose<S> A(x), B(x + 3);
+  const Vec<S> vrel = material_velocity(A, xd, g.point) - material_velocity(B, xd + 3, g.point);
+  r.indentation_rate = -dot(g.normal, vrel);
+  r.tangential_velocity = dot(g.tangent, vrel);
+  if (!(g.gap < 0.0)) {
+    r.indentation = S(0.0);
+    r.normal_elastic = r.normal = r.tangential = S(0.0);
+    return r;
+  }
+  r.indentation = -g.gap;
+  r.normal_elastic = c.law.stiffness * pow(r.indentation, c.law.exponent);
+  const double chi = c.law.hysteresis_factor();
+  r.normal = r.normal_elastic;
+  if (chi != 0.0) {
+    r.normal = r.normal_elastic * (1.0 + chi * r.indentation_rate / effective_onset_velocity(c.law, onset));
+    if (r.normal < 0.0) r.normal = S(0.0);
+  }
+  r.tangential = S(0.0);
+  if (c.friction.coefficient > 0.0) {
+    S ratio = r.tangential_velocity / c.friction.transition_velocity;
+    if (ratio > 1.0) ratio = S(1.0);
+    if (ratio < -1.0) ratio = S(-1.0);
+    r.tangential = -c.friction.coefficient * r.normal * ratio;  // Eq 13, opposing sliding
+  }
+  return r;
+}
+
+// Generalized dissipative force of a contact: everything but the elastic normal part.
+template <class S>
+void contact_dissipative(const ContactPair& c, const Shape& circle, const Shape& segment, double onset, const S* x,
+                         const S* xd, S* Q) {
+  const ContactForce<S> r = contact_force(c, circle, segment, onset, x, xd);
+  if (!(r.geometry.gap < 0.0)) return;
+  const Pose<S> A(x), B(x + 3);
+  const S fn = r.normal - r.normal_elastic;
+  const Vec<S> F = scale(r.geometry.normal, fn) + scale(r.geometry.tangent, r.tangential);  // on the circle
+  add_point_force(A, r.geometry.point, F, Q);
+  add_point_force(B, r.geometry.point, scale(F, -1.0), Q + 3);
+}
+
+// ---- inequalities (static model), slots 0..2 ------------------------------------
+template <class S>
+S inequality_value(const Inequality& in, const Model& model, const S* x) {
+  if (in.joint >= 0) return joint_coordinate(model.joints()[in.joint], x);
+  switch (in.type) {
+    case InequalityType::ContactGap: {
+      const ContactPair& c = model.contacts()[in.contact];
+      return contact_geometry(model.shapes()[c.circle], model.shapes()[c.segment], x).gap;
+    }
+    case InequalityType::PointLineDistance: {
+      const Vec<S> p1 = Pose<S>(x).point(in.p[0]);
+      const Vec<S> p2 = Pose<S>(x + 3).point(in.p[1]);
+      const Vec<S> p3 = Pose<S>(x + 6).point(in.p[2]);
+      const Vec<S> d = p2 - p1;
+      return cross(d, p3 - p1) / norm(d);
+    }
+    case InequalityType::TurnSine: {
+      const Vec<S> p1 = Pose<S>(x).point(in.p[0]);
+      const Vec<S> p2 = Pose<S>(x + 3).point(in.p[1]);
+      const Vec<S> p3 = Pose<S>(x + 6).point(in.p[2]);
+      const Vec<S> a = p2 - p1, b = p3 - p2;
+      return cross(a, b) / (norm(a) * norm(b));
+    }
+  }
+  return S(0.0);
+}
+
+}  // namespace orthograsp::detail

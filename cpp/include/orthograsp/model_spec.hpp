@@ -1,0 +1,181 @@
+// The editable description of a planar multibody model: plain data, names instead of
+// indices, SI units throughout (m, kg, s, N, rad). A ModelSpec is validated and frozen
+// into a Model (model.hpp); solvers only ever see the frozen Model.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace orthograsp {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A rigid body. Its "user frame" is the one its points are given in; the centre of mass
+// `com` is given in that frame. Coordinates q = (x, y, phi) are those of the centre of
+// mass and the frame angle, so that the mass matrix is constant and diagonal.
+struct BodySpec {
+  std::string name;
+  double mass = 1.0;     // kg
+  double inertia = 1.0;  // kg m^2, about the centre of mass
+  Eigen::Vector2d com = Eigen::Vector2d::Zero();  // m, in the user frame
+};
+
+// A body-fixed point, named per body. Body "ground" always exists.
+struct PointSpec {
+  std::string body;
+  std::string name;
+  Eigen::Vector2d local = Eigen::Vector2d::Zero();  // m, in the body's user frame
+};
+
+struct PointRef {
+  std::string body;
+  std::string point;
+};
+
+enum class JointType { Revolute, Prismatic, PinInSlot, Weld };
+
+// Joints between body A and body B.
+//  Revolute : point a (on A) coincides with point b (on B). Coordinate: phi_B - phi_A.
+//  Prismatic: point b stays on the line through a along `axis` (A's user frame) and the
+//             relative angle phi_B - phi_A stays `angle`. Coordinate: (b - a) . axis_world.
+//  PinInSlot: point b stays on the line through a along `axis`; rotation is free.
+//             Coordinate: (b - a) . axis_world.
+//  Weld     : a coincides with b and phi_B - phi_A = `angle`.
+// Limits [lower, upper] on the coordinate are inequalities in the static model and
+// stiff one-sided stops (stop_stiffness, stop_damping) in the dynamic model.
+struct JointSpec {
+  std::string name;
+  JointType type = JointType::Revolute;
+  PointRef a, b;
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();
+  double angle = 0.0;  // rad: relative angle for Prismatic and Weld
+  double lower = -kInf, upper = kInf;
+  double stop_stiffness = 0.0;  // N/m or N m/rad, dynamic model only
+  double stop_damping = 0.0;    // N s/m or N m s/rad
+};
+
+// Actuator pressure as a function of time.
+struct PressureProfile {
+  enum class Kind { Constant, Linear, SmoothRamp };
+  Kind kind = Kind::Constant;
+  double start_value = 0.0;  // Pa, before start_time (ramps only)
+  double value = 0.0;        // Pa, the final (or constant) pressure
+  double start_time = 0.0, end_time = 0.0;  // s, the ramp interval
+  double at(double t) const;
+};
+
+enum class ForceType {
+  JointSpringDamper,   // on a revolute or prismatic joint's coordinate
+  LinearSpringDamper,  // between two points
+  PointActuator,       // pressure x area, pushing point a and point b apart
+  ConstantForce,       // world-fixed force at a body point
+  ConstantTorque,      // on a body
+  BodyHold,            // holds a body point at a position and the body at an angle until release
+  JointHold,           // holds a joint coordinate at a value until release
+};
+
+// One force element; each type reads only the fields its comment names.
+struct ForceSpec {
+  std::string name;
+  ForceType type = ForceType::LinearSpringDamper;
+  std::string joint;  // JointSpringDamper, JointHold
+  PointRef a, b;      // LinearSpringDamper, PointActuator (a, b); ConstantForce, BodyHold (a)
+  std::string body;   // ConstantTorque
+  double stiffness = 0.0;  // N/m or N m/rad (springs, holds: translation)
+  double rest = 0.0;       // rest length (m) or rest coordinate (rad or m); hold target coordinate
+  double damping = 0.0;    // N s/m or N m s/rad
+  double area = 0.0;       // m^2, PointActuator
+  PressureProfile pressure;
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();   // N, ConstantForce
+  double torque = 0.0;                               // N m, ConstantTorque
+  Eigen::Vector2d target = Eigen::Vector2d::Zero();  // m, BodyHold target of point a
+  double target_angle = 0.0;                         // rad, BodyHold target body angle
+  double angular_stiffness = 0.0;                    // N m/rad, BodyHold
+  double angular_damping = 0.0;                      // N m s/rad, BodyHold
+  double release_time = kInf;                        // s, holds act for t < release_time
+};
+
+enum class ShapeType { Circle, Segment };
+
+struct ShapeSpec {
+  std::string name;
+  std::string body;
+  ShapeType type = ShapeType::Segment;
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();  // circle centre, or segment end A (user frame)
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();  // segment end B
+  double radius = 0.0;                          // m, circles
+};
+
+// Normal force F_N = K delta^n (1 + chi(c_r) * delta_dot / v_onset), F_N >= 0.
+// chi by law (Machado et al. 2012): Hertz 0; HuntCrossley 3(1-c)/2;
+// LankaraniNikravesh 3(1-c^2)/4; Flores 8(1-c)/(5c); Gonthier (1-c^2)/c;
+// ZhiyingQishao 3(1-c^2) e^{2(1-c)}/4 (the paper's Eq 10).
+// v_onset = max(|approach velocity at onset|, onset_velocity_floor): the floor keeps a
+// gentle (quasi-static) onset from making the damping term blow up.
+enum class ContactLawType { Hertz, HuntCrossley, LankaraniNikravesh, Flores, Gonthier, ZhiyingQishao };
+
+struct ContactLaw {
+  ContactLawType type = ContactLawType::Hertz;
+  double stiffness = 1e5;  // K_c, N/m^n
+  double exponent = 1.5;   // n
+  double restitution = 1.0;
+  double onset_velocity_floor = 0.01;  // m/s
+  double hysteresis_factor() const;    // chi above
+};
+
+// Eq 13: F_T = -mu F_N min(1, |v_t|/v_T) sgn(v_t); mu = 0 means no friction.
+struct Friction {
+  double coefficient = 0.0;
+  double transition_velocity = 0.01;  // v_T, m/s
+};
+
+struct ContactSpec {
+  std::string name;
+  std::string circle;   // shape name, a Circle
+  std::string segment;  // shape name, a Segment on another body
+  ContactLaw law;
+  Friction friction;
+};
+
+enum class InequalityType {
+  PointLineDistance,  // signed distance of p3 left of the directed line p1 -> p2
+  TurnSine,           // cross(p2 - p1, p3 - p2) / (|p2 - p1| |p3 - p2|)
+  ContactGap,         // the gap of a contact pair
+};
+
+// lower <= h(q) <= upper; used by the static model (joint limits are added automatically).
+struct InequalitySpec {
+  std::string name;
+  InequalityType type = InequalityType::PointLineDistance;
+  PointRef p1, p2, p3;
+  std::string contact;
+  double lower = -kInf, upper = kInf;
+};
+
+// A named scalar that sets fields of the spec: each target is "collection:element.field"
+// (e.g. "contact:palm.stiffness", "point:T/P2.x", "shape:object.radius") times `scale`.
+struct ParameterTarget {
+  std::string path;
+  double scale = 1.0;
+};
+struct ParameterSpec {
+  std::string name;
+  double value = 0.0;
+  std::vector<ParameterTarget> targets;
+};
+
+struct ModelSpec {
+  std::string name = "model";
+  std::vector<BodySpec> bodies;  // without ground
+  std::vector<PointSpec> points;
+  std::vector<JointSpec> joints;
+  std::vector<ForceSpec> forces;
+  std::vector<ShapeSpec> shapes;
+  std::vector<ContactSpec> contacts;
+  std::vector<InequalitySpec> inequalities;
+  std::vector<ParameterSpec> parameters;
+};
+
+}  // namespace orthograsp

@@ -1,0 +1,473 @@
+#include "orthograsp/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace orthograsp {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what, const std::string& why) {
+  throw ModelError(what + ": " + why);
+}
+
+void require_finite(const std::string& what, const std::string& field, double x) {
+  if (!std::isfinite(x)) fail(what, field + " must be finite (got " + std::to_string(x) + ")");
+}
+void require_finite(const std::string& what, const std::string& field, const Eigen::Vector2d& x) {
+  if (!x.allFinite()) fail(what, field + " must be finite");
+}
+void require_positive(const std::string& what, const std::string& field, double x) {
+  require_finite(what, field, x);
+  if (!(x > 0.0)) fail(what, field + " must be > 0 (got " + std::to_string(x) + ")");
+}
+void require_nonnegative(const std::string& what, const std::string& field, double x) {
+  require_finite(what, field, x);
+  if (!(x >= 0.0)) fail(what, field + " must be >= 0 (got " + std::to_string(x) + ")");
+}
+// Bounds may be infinite but not NaN.
+void require_bounds(const std::string& what, double lower, double upper) {
+  if (std::isnan(lower) || std::isnan(upper)) fail(what, "limits must not be NaN");
+  if (lower > upper)
+    fail(what, "lower limit " + std::to_string(lower) + " exceeds upper limit " + std::to_string(upper));
+}
+
+template <class T>
+void require_unique_names(const std::vector<T>& items, const std::string& kind) {
+  std::set<std::string> seen;
+  for (const auto& item : items) {
+    if (item.name.empty()) fail(kind, "an element has an empty name");
+    if (!seen.insert(item.name).second) fail(kind + " '" + item.name + "'", "name used twice");
+  }
+}
+
+}  // namespace
+
+double PressureProfile::at(double t) const {
+  if (kind == Kind::Constant || !(t < end_time)) return value;
+  if (t <= start_time) return start_value;
+  const double s = (t - start_time) / (end_time - start_time);
+  const double shape = kind == Kind::Linear ? s : s * s * (3.0 - 2.0 * s);  // C1 smoothstep
+  return start_value + (value - start_value) * shape;
+}
+
+double ContactLaw::hysteresis_factor() const {
+  const double c = restitution;
+  switch (type) {
+    case ContactLawType::Hertz: return 0.0;
+    case ContactLawType::HuntCrossley: return 1.5 * (1.0 - c);
+    case ContactLawType::LankaraniNikravesh: return 0.75 * (1.0 - c * c);
+    case ContactLawType::Flores: return 8.0 * (1.0 - c) / (5.0 * c);
+    case ContactLawType::Gonthier: return (1.0 - c * c) / c;
+    case ContactLawType::ZhiyingQishao: return 0.75 * (1.0 - c * c) * std::exp(2.0 * (1.0 - c));
+  }
+  return 0.0;
+}
+
+int Model::body_index(const std::string& name) const {
+  for (int i = 0; i < num_bodies(); ++i)
+    if (bodies_[i].name == name) return i;
+  throw ModelError("unknown body '" + name + "'");
+}
+int Model::point_index(const std::string& body, const std::string& point) const {
+  const std::string full = body + "/" + point;
+  for (int i = 0; i < static_cast<int>(points_.size()); ++i)
+    if (points_[i].name == full) return i;
+  throw ModelError("unknown point '" + point + "' on body '" + body + "'");
+}
+template <class T>
+static int find_named(const std::vector<T>& items, const std::string& name, const char* kind) {
+  for (int i = 0; i < static_cast<int>(items.size()); ++i)
+    if (items[i].name == name) return i;
+  throw ModelError(std::string("unknown ") + kind + " '" + name + "'");
+}
+int Model::joint_index(const std::string& name) const { return find_named(joints_, name, "joint"); }
+int Model::force_index(const std::string& name) const { return find_named(forces_, name, "force element"); }
+int Model::shape_index(const std::string& name) const { return find_named(shapes_, name, "shape"); }
+int Model::contact_index(const std::string& name) const { return find_named(contacts_, name, "contact pair"); }
+double Model::parameter(const std::string& name) const {
+  for (const auto& p : spec_.parameters)
+    if (p.name == name) return p.value;
+  throw ModelError("unknown parameter '" + name + "'");
+}
+
+std::vector<double> Model::switching_times() const {
+  std::vector<double> times;
+  for (const auto& f : forces_)
+    if ((f.type == ForceType::BodyHold || f.type == ForceType::JointHold) && std::isfinite(f.spec.release_time))
+      times.push_back(f.spec.release_time);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
+  // Parameters first: they set fields that the checks below then validate.
+  {
+    std::set<std::string> seen;
+    for (const auto& p : spec_.parameters) {
+      const std::string what = "parameter '" + p.name + "'";
+      if (p.name.empty()) fail("parameter", "empty name");
+      if (!seen.insert(p.name).second) fail(what, "name used twice");
+      require_finite(what, "value", p.value);
+      for (const auto& t : p.targets) {
+        require_finite(what, "scale of target '" + t.path + "'", t.scale);
+        try {
+          apply_parameter_target(spec_, t.path, p.value * t.scale);
+        } catch (const ModelError& e) {
+          fail(what, e.what());
+        }
+      }
+    }
+  }
+
+  // ---- bodies --------------------------------------------------------------
+  bodies_.push_back(Body{"ground", 0.0, 0.0, Eigen::Vector2d::Zero(), -1});
+  for (const auto& b : spec_.bodies) {
+    const std::string what = "body '" + b.name + "'";
+    if (b.name.empty()) fail("body", "empty name");
+    if (b.name == "ground") fail(what, "the name 'ground' is reserved for the fixed body");
+    for (const auto& other : bodies_)
+      if (other.name == b.name) fail(what, "name used twice");
+    require_positive(what, "mass", b.mass);
+    require_positive(what, "inertia", b.inertia);
+    require_finite(what, "centre of mass", b.com);
+    bodies_.push_back(Body{b.name, b.mass, b.inertia, b.com, 3 * (static_cast<int>(bodies_.size()) - 1)});
+  }
+  auto body_of = [&](const std::string& what, const std::string& name) {
+    for (int i = 0; i < num_bodies(); ++i)
+      if (bodies_[i].name == name) return i;
+    fail(what, "unknown body '" + name + "'");
+  };
+
+  // ---- points --------------------------------------------------------------
+  for (const auto& p : spec_.points) {
+    const std::string what = "point '" + p.body + "/" + p.name + "'";
+    if (p.name.empty()) fail(what, "empty name");
+    const int b = body_of(what, p.body);
+    require_finite(what, "coordinates", p.local);
+    const std::string full = p.body + "/" + p.name;
+    for (const auto& q : points_)
+      if (q.name == full) fail(what, "name used twice on this body");
+    points_.push_back(Point{full, b, p.local - bodies_[b].com});
+  }
+  auto point_of = [&](const std::string& what, const PointRef& ref, int& body, Eigen::Vector2d& local) {
+    body = body_of(what, ref.body);
+    const std::string full = ref.body + "/" + ref.point;
+    for (const auto& q : points_)
+      if (q.name == full) {
+        local = q.local;
+        return;
+      }
+    fail(what, "unknown point '" + ref.point + "' on body '" + ref.body + "'");
+  };
+
+  // ---- joints --------------------------------------------------------------
+  require_unique_names(spec_.joints, "joint");
+  for (const auto& j : spec_.joints) {
+    const std::string what = "joint '" + j.name + "'";
+    Joint r;
+    r.name = j.name;
+    r.type = j.type;
+    point_of(what, j.a, r.body_a, r.a);
+    point_of(what, j.b, r.body_b, r.b);
+    if (r.body_a == r.body_b) fail(what, "joins body '" + j.a.body + "' to itself");
+    require_finite(what, "angle", j.angle);
+    require_finite(what, "axis", j.axis);
+    if (j.type == JointType::Prismatic || j.type == JointType::PinInSlot) {
+      if (!(j.axis.norm() > 1e-12)) fail(what, "axis must be non-zero");
+    }
+    r.axis = j.axis.norm() > 0 ? Eigen::Vector2d(j.axis.normalized()) : Eigen::Vector2d::UnitX();
+    r.angle = j.angle;
+    require_bounds(what, j.lower, j.upper);
+    if ((std::isfinite(j.lower) || std::isfinite(j.upper)) &&
+        (j.type == JointType::Weld))
+      fail(what, "a weld has no coordinate to limit");
+    r.lower = j.lower;
+    r.upper = j.upper;
+    require_nonnegative(what, "stop stiffness", j.stop_stiffness);
+    require_nonnegative(what, "stop damping", j.stop_damping);
+    r.stop_stiffness = j.stop_stiffness;
+    r.stop_damping = j.stop_damping;
+    switch (j.type) {
+      case JointType::Revolute: r.rows = 2; break;
+      case JointType::Prismatic: r.rows = 2; break;
+      case JointType::PinInSlot: r.rows = 1; break;
+      case JointType::Weld: r.rows = 3; break;
+    }
+    r.first_row = num_constraints_;
+    num_constraints_ += r.rows;
+    joints_.push_back(r);
+  }
+  auto joint_of = [&](const std::string& what, const std::string& name) {
+    for (int i = 0; i < static_cast<int>(joints_.size()); ++i)
+      if (joints_[i].name == name) return i;
+    fail(what, "unknown joint '" + name + "'");
+  };
+
+  // ---- force elements ----------------------------------------------------
+  require_unique_names(spec_.forces, "force element");
+  for (const auto& f : spec_.forces) {
+    const std::string what = "force element '" + f.name + "'";
+    Force r;
+    r.name = f.name;
+    r.type = f.type;
+    r.spec = f;
+    require_nonnegative(what, "stiffness", f.stiffness);
+    require_nonnegative(what, "damping", f.damping);
+    require_finite(what, "rest value", f.rest);
+    if (std::isnan(f.release_time)) fail(what, "release time must not be NaN");
+    switch (f.type) {
+      case ForceType::JointSpringDamper:
+      case ForceType::JointHold: {
+        r.joint = joint_of(what, f.joint);
+        const Joint& j = joints_[r.joint];
+        if (j.type == JointType::Weld) fail(what, "joint '" + j.name + "' is a weld and has no coordinate");
+        r.body_a = j.body_a;
+        r.body_b = j.body_b;
+        break;
+      }
+      case ForceType::LinearSpringDamper:
+      case ForceType::PointActuator: {
+        point_of(what, f.a, r.body_a, r.a);
+        point_of(what, f.b, r.body_b, r.b);
+        if (f.type == ForceType::PointActuator) {
+          require_positive(what, "area", f.area);
+          const auto& p = f.pressure;
+          require_finite(what, "pressure", p.value);
+          require_finite(what, "pressure start value", p.start_value);
+          if (p.kind != PressureProfile::Kind::Constant) {
+            require_finite(what, "ramp start time", p.start_time);
+            require_finite(what, "ramp end time", p.end_time);
+            if (!(p.end_time > p.start_time)) fail(what, "ramp end time must exceed its start time");
+          }
+        } else if (f.rest < 0.0) {
+          fail(what, "rest length must be >= 0");
+        }
+        break;
+      }
+      case ForceType::ConstantForce:
+      case ForceType::BodyHold: {
+        point_of(what, f.a, r.body_a, r.a);
+        r.body_b = 0;
+        if (f.type == ForceType::ConstantForce) require_finite(what, "force", f.force);
+        if (f.type == ForceType::BodyHold) {
+          require_finite(what, "target", f.target);
+          require_finite(what, "target angle", f.target_angle);
+          require_nonnegative(what, "angular stiffness", f.angular_stiffness);
+          require_nonnegative(what, "angular damping", f.angular_damping);
+        }
+        break;
+      }
+      case ForceType::ConstantTorque:
+        r.body_a = body_of(what, f.body);
+        r.body_b = 0;
+        require_finite(what, "torque", f.torque);
+        break;
+    }
+    if ((f.type == ForceType::BodyHold || f.type == ForceType::JointHold || f.type == ForceType::ConstantForce ||
+         f.type == ForceType::ConstantTorque) &&
+        r.body_a == 0)
+      fail(what, "acts on ground");
+    forces_.push_back(r);
+  }
+
+  // ---- shapes and contact pairs -------------------------------------------
+  require_unique_names(spec_.shapes, "shape");
+  for (const auto& s : spec_.shapes) {
+    const std::string what = "shape '" + s.name + "'";
+    Shape r;
+    r.name = s.name;
+    r.type = s.type;
+    r.body = body_of(what, s.body);
+    require_finite(what, "point a", s.a);
+    require_finite(what, "point b", s.b);
+    const Eigen::Vector2d com = bodies_[r.body].com;
+    r.a = s.a - com;
+    r.b = s.b - com;
+    r.radius = s.radius;
+    if (s.type == ShapeType::Circle) require_positive(what, "radius", s.radius);
+    if (s.type == ShapeType::Segment && !((s.b - s.a).norm() > 1e-12)) fail(what, "segment has zero length");
+    shapes_.push_back(r);
+  }
+  require_unique_names(spec_.contacts, "contact pair");
+  auto shape_of = [&](const std::string& what, const std::string& name) {
+    for (int i = 0; i < static_cast<int>(shapes_.size()); ++i)
+      if (shapes_[i].name == name) return i;
+    fail(what, "unknown shape '" + name + "'");
+  };
+  for (const auto& c : spec_.contacts) {
+    const std::string what = "contact pair '" + c.name + "'";
+    ContactPair r;
+    r.name = c.name;
+    r.circle = shape_of(what, c.circle);
+    r.segment = shape_of(what, c.segment);
+    if (shapes_[r.circle].type != ShapeType::Circle) fail(what, "shape '" + c.circle + "' is not a circle");
+    if (shapes_[r.segment].type != ShapeType::Segment) fail(what, "shape '" + c.segment + "' is not a segment");
+    r.body_circle = shapes_[r.circle].body;
+    r.body_segment = shapes_[r.segment].body;
+    if (r.body_circle == r.body_segment)
+      fail(what, "both shapes are on body '" + bodies_[r.body_circle].name + "'");
+    require_positive(what, "contact stiffness", c.law.stiffness);
+    require_positive(what, "contact exponent", c.law.exponent);
+    require_finite(what, "restitution", c.law.restitution);
+    require_nonnegative(what, "onset velocity floor", c.law.onset_velocity_floor);
+    if (c.law.type != ContactLawType::Hertz) {
+      if (!(c.law.restitution > 0.0 && c.law.restitution <= 1.0))
+        fail(what, "restitution must lie in (0, 1] (got " + std::to_string(c.law.restitution) + ")");
+      if (!(c.law.onset_velocity_floor > 0.0)) fail(what, "onset velocity floor must be > 0 for a dissipative law");
+    }
+    require_nonnegative(what, "friction coefficient", c.friction.coefficient);
+    if (c.friction.coefficient > 0.0) require_positive(what, "friction transition velocity", c.friction.transition_velocity);
+    r.law = c.law;
+    r.friction = c.friction;
+    contacts_.push_back(r);
+  }
+
+  // ---- inequalities: joint limits first, then the named ones ---------------
+  for (int j = 0; j < static_cast<int>(joints_.size()); ++j) {
+    const Joint& jt = joints_[j];
+    if (!std::isfinite(jt.lower) && !std::isfinite(jt.upper)) continue;
+    Inequality r;
+    r.name = jt.name + ".limits";
+    r.type = InequalityType::PointLineDistance;  // unused: joint != -1 marks a joint limit
+    r.joint = j;
+    r.body[0] = jt.body_a;
+    r.body[1] = jt.body_b;
+    r.lower = jt.lower;
+    r.upper = jt.upper;
+    inequalities_.push_back(r);
+  }
+  require_unique_names(spec_.inequalities, "inequality");
+  for (const auto& in : spec_.inequalities) {
+    const std::string what = "inequality '" + in.name + "'";
+    Inequality r;
+    r.name = in.name;
+    r.type = in.type;
+    require_bounds(what, in.lower, in.upper);
+    r.lower = in.lower;
+    r.upper = in.upper;
+    if (in.type == InequalityType::ContactGap) {
+      r.contact = -1;
+      for (int i = 0; i < static_cast<int>(contacts_.size()); ++i)
+        if (contacts_[i].name == in.contact) r.contact = i;
+      if (r.contact < 0) fail(what, "unknown contact pair '" + in.contact + "'");
+      r.body[0] = contacts_[r.contact].body_circle;
+      r.body[1] = contacts_[r.contact].body_segment;
+    } else {
+      point_of(what, in.p1, r.body[0], r.p[0]);
+      point_of(what, in.p2, r.body[1], r.p[1]);
+      point_of(what, in.p3, r.body[2], r.p[2]);
+    }
+    inequalities_.push_back(r);
+  }
+}
+
+Model Model::with_parameters(const std::map<std::string, double>& values) const {
+  ModelSpec spec = spec_;
+  for (const auto& [name, value] : values) {
+    bool found = false;
+    for (auto& p : spec.parameters)
+      if (p.name == name) {
+        p.value = value;
+        found = true;
+      }
+    if (!found) throw ModelError("unknown parameter '" + name + "'");
+  }
+  return Model(std::move(spec));
+}
+
+// ---- parameter targets --------------------------------------------------------
+namespace {
+
+template <class T>
+T& element(std::vector<T>& items, const std::string& name, const std::string& path) {
+  for (auto& item : items)
+    if (item.name == name) return item;
+  throw ModelError("target '" + path + "': no element named '" + name + "'");
+}
+
+}  // namespace
+
+void apply_parameter_target(ModelSpec& spec, const std::string& path, double value) {
+  const auto colon = path.find(':');
+  const auto dot = path.rfind('.');
+  if (colon == std::string::npos || dot == std::string::npos || dot < colon)
+    throw ModelError("target '" + path + "': expected 'collection:element.field'");
+  const std::string collection = path.substr(0, colon);
+  const std::string name = path.substr(colon + 1, dot - colon - 1);
+  const std::string field = path.substr(dot + 1);
+  auto bad_field = [&]() { return ModelError("target '" + path + "': unknown field '" + field + "'"); };
+
+  if (collection == "body") {
+    auto& b = element(spec.bodies, name, path);
+    if (field == "mass") b.mass = value;
+    else if (field == "inertia") b.inertia = value;
+    else if (field == "com_x") b.com.x() = value;
+    else if (field == "com_y") b.com.y() = value;
+    else throw bad_field();
+  } else if (collection == "point") {
+    const auto slash = name.find('/');
+    if (slash == std::string::npos) throw ModelError("target '" + path + "': points are named 'body/point'");
+    const std::string body = name.substr(0, slash), point = name.substr(slash + 1);
+    PointSpec* target = nullptr;
+    for (auto& p : spec.points)
+      if (p.body == body && p.name == point) target = &p;
+    if (!target) throw ModelError("target '" + path + "': no point '" + name + "'");
+    if (field == "x") target->local.x() = value;
+    else if (field == "y") target->local.y() = value;
+    else throw bad_field();
+  } else if (collection == "joint") {
+    auto& j = element(spec.joints, name, path);
+    if (field == "lower") j.lower = value;
+    else if (field == "upper") j.upper = value;
+    else if (field == "angle") j.angle = value;
+    else if (field == "stop_stiffness") j.stop_stiffness = value;
+    else if (field == "stop_damping") j.stop_damping = value;
+    else throw bad_field();
+  } else if (collection == "force") {
+    auto& f = element(spec.forces, name, path);
+    if (field == "stiffness") f.stiffness = value;
+    else if (field == "rest") f.rest = value;
+    else if (field == "damping") f.damping = value;
+    else if (field == "area") f.area = value;
+    else if (field == "pressure") f.pressure.value = value;
+    else if (field == "torque") f.torque = value;
+    else if (field == "force_x") f.force.x() = value;
+    else if (field == "force_y") f.force.y() = value;
+    else if (field == "target_x") f.target.x() = value;
+    else if (field == "target_y") f.target.y() = value;
+    else if (field == "target_angle") f.target_angle = value;
+    else if (field == "release_time") f.release_time = value;
+    else throw bad_field();
+  } else if (collection == "shape") {
+    auto& s = element(spec.shapes, name, path);
+    if (field == "radius") s.radius = value;
+    else if (field == "ax") s.a.x() = value;
+    else if (field == "ay") s.a.y() = value;
+    else if (field == "bx") s.b.x() = value;
+    else if (field == "by") s.b.y() = value;
+    else throw bad_field();
+  } else if (collection == "contact") {
+    auto& c = element(spec.contacts, name, path);
+    if (field == "stiffness") c.law.stiffness = value;
+    else if (field == "exponent") c.law.exponent = value;
+    else if (field == "restitution") c.law.restitution = value;
+    else if (field == "onset_velocity_floor") c.law.onset_velocity_floor = value;
+    else if (field == "friction") c.friction.coefficient = value;
+    else if (field == "transition_velocity") c.friction.transition_velocity = value;
+    else throw bad_field();
+  } else if (collection == "inequality") {
+    auto& in = element(spec.inequalities, name, path);
+    if (field == "lower") in.lower = value;
+    else if (field == "upper") in.upper = value;
+    else throw bad_field();
+  } else {
+    throw ModelError("target '" + path + "': unknown collection '" + collection +
+                     "' (body, point, joint, force, shape, contact, inequality)");
+  }
+}
+
+}  // namespace orthograsp
