@@ -1,0 +1,17 @@
+"""orthograsp: grasp equilibria of hand orthoses and underactuated grippers.
+
+A planar constrained multibody kernel in C++ (``orthograsp._core``) with a static model
+(potential energy minimised under constraints) and a dynamic model (constrained equations
+of motion integrated with SUNDIALS IDA). SI units throughout the kernel.
+"""
+import os as _os
+
+# Development hook: ORTHOGRASP_CORE_PATH names a build directory holding an
+# uninstalled _core module (plain CMake builds); the Python sources stay where they are.
+if _os.environ.get("ORTHOGRASP_CORE_PATH"):
+    __path__.insert(0, _os.environ["ORTHOGRASP_CORE_PATH"])  # noqa: F821
+
+from ._core import *  # noqa: F401,F403,E402
+from ._core import AssemblyError, Model, ModelError, ModelSpec  # noqa: E402
+
+__version__ = "0.1.0"
