@@ -1,0 +1,95 @@
+// The static model (paper Eq 14): total potential energy V(t = inf, q) minimised under the
+// joint equations Phi(q) = 0 and the model's inequalities lower <= h(q) <= upper, with
+// Ipopt (reference: exact derivatives, sparse) or NLopt SLSQP (dense) as the backend.
+//
+// Every result is verified by our own code before it is called "converged":
+// ||Phi||_inf <= constraint_tolerance (SI), inequality violation <= constraint_tolerance,
+// and the KKT (projected gradient) residual <= kkt_tolerance. Multipliers follow the
+// dynamic equations' sign, M q'' + Phi_q^T lambda = f, so at equilibrium
+// Phi_q^T lambda = -grad V on the free coordinates (paper Eq 15-17).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "orthograsp/model.hpp"
+#include "orthograsp/result.hpp"
+
+namespace orthograsp {
+
+enum class StaticBackend { Ipopt, Slsqp };
+enum class StaticHessian { Exact, Lbfgs };  // Ipopt only; SLSQP builds its own BFGS update
+
+struct StaticOptions {
+  StaticBackend backend = StaticBackend::Ipopt;
+  StaticHessian hessian = StaticHessian::Exact;
+
+  // Backend stopping tolerance, on the scaled problem (see length_scale, energy_scale).
+  double tolerance = 1e-10;
+  int max_iterations = 1000;    // per solve (Ipopt iterations; SLSQP: objective evaluations / 3)
+  double max_wall_time = 30.0;  // s per backend call: no solve can hang
+
+  // Acceptance by our own check, SI: m for lengths, rad for angles.
+  double constraint_tolerance = 1e-9;
+  // Projected gradient residual, scaled: generalized force x length_scale / energy_scale.
+  double kkt_tolerance = 1e-6;
+  // An inequality counts as active within active_tolerance x its unit scale (m or rad
+  // x length_scale/1 m for lengths: the default 1e-6 is 1e-9 m with length_scale 1 mm).
+  double active_tolerance = 1e-6;
+
+  // Scaling: translations are divided by length_scale (m), the energy by energy_scale
+  // (J). energy_scale <= 0 picks it from the model: max drive force x 10 length_scale
+  // (actuators, constant forces; torques x 0.1 rad), else |grad V(q0)| x length_scale.
+  double length_scale = 1e-3;
+  double energy_scale = 0.0;
+
+  // Continuation in the contact stiffness: each stage sets every contact's K_c to the
+  // stage value and starts from the previous stage's solution; the final solve always
+  // uses the model as given (skipped when the last stage equals it). Empty: one solve.
+  std::vector<double> stiffness_stages;
+
+  // Coordinates kept at their start value (e.g. a frictionless object's rotation).
+  std::vector<int> fixed_coordinates;
+
+  // Stability: smallest eigenvalue of the reduced Hessian (scaled units, see above),
+  // "neutral" when |lambda_min| <= stability_tolerance x max(1, max |eigenvalue|).
+  double stability_tolerance = 1e-9;
+
+  // Multistart.
+  int threads = 1;                   // NB: Ipopt calls are serialised (MUMPS is not thread-safe)
+  double merge_tolerance = 1e-6;     // m / rad: two solutions closer than this are one
+  double contact_force_threshold = 0.5;  // N: a contact "touches" above this normal force
+  double net_force_ratio = 1e-2;     // |net contact force on object| <= ratio x hold force
+  bool prune_starts = true;          // stop continuing starts whose object touches nothing
+};
+
+// A square grid of start positions (x, y) in [x_min, x_max] x [y_min, y_max], spacing
+// apart, anchored at (x_min, y_min); returns a (k, 2) matrix.
+Eigen::MatrixXd grid_starts(double x_min, double x_max, double y_min, double y_max, double spacing);
+
+class StaticSolver {
+ public:
+  // Throws std::invalid_argument on inconsistent options (bad indices, scales, stages).
+  StaticSolver(Model model, StaticOptions options = {});
+
+  const Model& model() const { return model_; }
+  const StaticOptions& options() const { return options_; }
+
+  // One start: q0 should be close to closure; it is assembled (fixed coordinates
+  // prescribed) before the solve. Never throws for a solver failure: see Result.status
+  // ("converged", "not_converged", "infeasible", "failed") and Result.reason.
+  Result solve(const Eigen::VectorXd& q0) const;
+
+  // Many starts: the object body's centre is placed at each row (x, y) of `starts`, the
+  // rest assembled from q0; all distinct minima go to Result.minima, the selected one
+  // (holds the object, stable preferred, then the lowest KKT residual) to Result.q.
+  Result solve_multistart(const Eigen::VectorXd& q0, const std::string& object_body,
+                          const Eigen::MatrixXd& starts) const;
+
+ private:
+  Model model_;
+  StaticOptions options_;
+};
+
+}  // namespace orthograsp
