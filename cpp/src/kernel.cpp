@@ -67,20 +67,44 @@ void add_hessian(const Model& m, const int* bodies, const VecRef& q, const Fn& f
   }
 }
 
-// Visits every energy term as (bodies[2], fn) with fn a generic function of the slots.
+// Cheap value-only tests that let the visitors skip terms that contribute nothing at
+// this state (a separated contact, a joint inside its limits, a released hold), so that
+// the automatic differentiation runs only where it matters.
+bool contact_touches(const Model& m, const ContactPair& c, const VecRef& q) {
+  const int bodies[2] = {c.body_circle, c.body_segment};
+  const auto x = gather<2>(m, bodies, q);
+  return detail::contact_geometry(m.shapes()[c.circle], m.shapes()[c.segment], x.data()).gap < 0.0;
+}
+bool joint_outside_limits(const Model& m, const Joint& j, const VecRef& q) {
+  const int bodies[2] = {j.body_a, j.body_b};
+  const auto x = gather<2>(m, bodies, q);
+  const double s = detail::joint_coordinate(j, x.data());
+  return s > j.upper || s < j.lower;
+}
+bool force_active(const Force& f, double t) {
+  if (f.type == ForceType::BodyHold || f.type == ForceType::JointHold) return detail::hold_active(f.spec, t);
+  return true;
+}
+
+// Visits every energy term that is non-zero near q as (bodies[2], fn), with fn a generic
+// function of the slot coordinates.
 template <class Visitor>
-void for_each_energy_term(const Model& m, double t, Visitor&& visit) {
+void for_each_energy_term(const Model& m, double t, const VecRef& q, Visitor&& visit) {
   for (const Force& f : m.forces()) {
+    if (!force_active(f, t)) continue;
+    if ((f.type == ForceType::JointSpringDamper || f.type == ForceType::LinearSpringDamper) && f.spec.stiffness == 0.0)
+      continue;
     const Joint* joint = f.joint >= 0 ? &m.joints()[f.joint] : nullptr;
     const int bodies[2] = {f.body_a, f.body_b};
     visit(bodies, [&f, joint, t](const auto* x) { return detail::force_energy(f, joint, t, x); });
   }
   for (const Joint& j : m.joints()) {
-    if (j.stop_stiffness == 0.0) continue;
+    if (j.stop_stiffness == 0.0 || !joint_outside_limits(m, j, q)) continue;
     const int bodies[2] = {j.body_a, j.body_b};
     visit(bodies, [&j](const auto* x) { return detail::joint_stop_energy(j, x); });
   }
   for (const ContactPair& c : m.contacts()) {
+    if (!contact_touches(m, c, q)) continue;
     const Shape& circle = m.shapes()[c.circle];
     const Shape& segment = m.shapes()[c.segment];
     const int bodies[2] = {c.body_circle, c.body_segment};
@@ -88,12 +112,12 @@ void for_each_energy_term(const Model& m, double t, Visitor&& visit) {
   }
 }
 
-// Visits every dissipative term as (bodies[2], fn(x, xd, Q)).
+// Visits every dissipative term that is non-zero near (q, v) as (bodies[2], fn(x, xd, Q)).
 template <class Visitor>
-void for_each_dissipative_term(const Model& m, double t, const VecRef& onset, Visitor&& visit) {
+void for_each_dissipative_term(const Model& m, double t, const VecRef& q, const VecRef& onset, Visitor&& visit) {
   for (const Force& f : m.forces()) {
     if (f.type == ForceType::PointActuator || f.type == ForceType::ConstantForce ||
-        f.type == ForceType::ConstantTorque)
+        f.type == ForceType::ConstantTorque || !force_active(f, t))
       continue;
     if (f.spec.damping == 0.0 && f.spec.angular_damping == 0.0) continue;
     const Joint* joint = f.joint >= 0 ? &m.joints()[f.joint] : nullptr;
@@ -103,13 +127,14 @@ void for_each_dissipative_term(const Model& m, double t, const VecRef& onset, Vi
     });
   }
   for (const Joint& j : m.joints()) {
-    if (j.stop_damping == 0.0) continue;
+    if (j.stop_damping == 0.0 || !joint_outside_limits(m, j, q)) continue;
     const int bodies[2] = {j.body_a, j.body_b};
     visit(bodies, [&j](const auto* x, const auto* xd, auto* Q) { detail::joint_stop_dissipative(j, x, xd, Q); });
   }
   for (int k = 0; k < static_cast<int>(m.contacts().size()); ++k) {
     const ContactPair& c = m.contacts()[k];
     if (c.law.hysteresis_factor() == 0.0 && c.friction.coefficient == 0.0) continue;
+    if (!contact_touches(m, c, q)) continue;
     const Shape& circle = m.shapes()[c.circle];
     const Shape& segment = m.shapes()[c.segment];
     const double v0 = onset.size() > k ? onset[k] : 0.0;
@@ -318,21 +343,21 @@ double kinetic_energy(const Model& m, const VecRef& v) {
 double potential_energy(const Model& m, double t, const VecRef& q) {
   check_sizes(m, q, "potential_energy");
   double V = 0.0;
-  for_each_energy_term(m, t, [&](const int* bodies, const auto& fn) { V += add_value<2>(m, bodies, q, fn); });
+  for_each_energy_term(m, t, q, [&](const int* bodies, const auto& fn) { V += add_value<2>(m, bodies, q, fn); });
   return V;
 }
 
 VectorXd potential_gradient(const Model& m, double t, const VecRef& q) {
   check_sizes(m, q, "potential_gradient");
   VectorXd g = VectorXd::Zero(m.num_coordinates());
-  for_each_energy_term(m, t, [&](const int* bodies, const auto& fn) { add_gradient<2>(m, bodies, q, fn, 1.0, g); });
+  for_each_energy_term(m, t, q, [&](const int* bodies, const auto& fn) { add_gradient<2>(m, bodies, q, fn, 1.0, g); });
   return g;
 }
 
 MatrixXd potential_hessian(const Model& m, double t, const VecRef& q) {
   check_sizes(m, q, "potential_hessian");
   MatrixXd H = MatrixXd::Zero(m.num_coordinates(), m.num_coordinates());
-  for_each_energy_term(m, t, [&](const int* bodies, const auto& fn) { add_hessian<2>(m, bodies, q, fn, 1.0, H); });
+  for_each_energy_term(m, t, q, [&](const int* bodies, const auto& fn) { add_hessian<2>(m, bodies, q, fn, 1.0, H); });
   return H;
 }
 
@@ -341,7 +366,7 @@ VectorXd generalized_forces(const Model& m, double t, const VecRef& q, const Vec
   check_sizes(m, v, "generalized_forces");
   check_onset(m, onset);
   VectorXd f = -potential_gradient(m, t, q);
-  for_each_dissipative_term(m, t, onset, [&](const int* bodies, const auto& fn) {
+  for_each_dissipative_term(m, t, q, onset, [&](const int* bodies, const auto& fn) {
     const auto x = gather<2>(m, bodies, q), xd = gather<2>(m, bodies, v);
     double Q[6] = {0, 0, 0, 0, 0, 0};
     fn(x.data(), xd.data(), Q);
@@ -363,7 +388,7 @@ ForceJacobians generalized_force_jacobians(const Model& m, double t, const VecRe
   J.dq = -potential_hessian(m, t, q);
   J.dv = MatrixXd::Zero(n, n);
   using D = Dual<double, 12>;
-  for_each_dissipative_term(m, t, onset, [&](const int* bodies, const auto& fn) {
+  for_each_dissipative_term(m, t, q, onset, [&](const int* bodies, const auto& fn) {
     const auto xq = gather<2>(m, bodies, q), xv = gather<2>(m, bodies, v);
     std::array<D, 6> x, xd;
     for (int i = 0; i < 6; ++i) {
