@@ -1,6 +1,92 @@
-// DynamicSolver bindings: filled in by the dynamic-model work (issue 3).
+// DynamicSolver bindings (issue 3): options with defaults, solve / simulate with the GIL
+// released, numpy arrays in and out.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <sstream>
+
 #include "bindings.hpp"
+#include "orthograsp/dynamic_solver.hpp"
+
+namespace py = pybind11;
+using namespace orthograsp;
 
 namespace orthograsp_bindings {
-void bind_dynamic(pybind11::module_& m) {}
+
+namespace {
+
+using Vec = Eigen::VectorXd;
+
+std::string options_repr(const DynamicOptions& o) {
+  std::ostringstream s;
+  s << "<DynamicOptions rtol=" << o.rtol << " atol_q=" << o.atol_q << " atol_v=" << o.atol_v
+    << " atol_algebraic=" << o.atol_algebraic << " max_order=" << o.max_order << " t_end=" << o.t_end
+    << " linear_solver='" << o.linear_solver << "' settle_kinetic_energy=" << o.settle_kinetic_energy
+    << " settle_speed=" << o.settle_speed << " settle_window=" << o.settle_window << ">";
+  return s.str();
+}
+
+}  // namespace
+
+void bind_dynamic(py::module_& m) {
+  py::class_<DynamicOptions>(m, "DynamicOptions",
+                             "Options of the dynamic solver (SI units). Checked when a DynamicSolver is built.")
+      .def(py::init<>())
+      .def_readwrite("rtol", &DynamicOptions::rtol, "relative tolerance of q and v")
+      .def_readwrite("atol_q", &DynamicOptions::atol_q, "absolute tolerance of q (m or rad)")
+      .def_readwrite("atol_v", &DynamicOptions::atol_v, "absolute tolerance of v (m/s or rad/s)")
+      .def_readwrite("atol_algebraic", &DynamicOptions::atol_algebraic,
+                     "absolute tolerance of the multipliers lambda and mu (looser than q, v)")
+      .def_readwrite("max_order", &DynamicOptions::max_order, "BDF order cap, 1..5")
+      .def_readwrite("max_step", &DynamicOptions::max_step, "s, 0 = unlimited")
+      .def_readwrite("initial_step", &DynamicOptions::initial_step, "s, 0 = IDA's estimate")
+      .def_readwrite("max_steps", &DynamicOptions::max_steps, "step budget of a run")
+      .def_readwrite("max_events", &DynamicOptions::max_events, "root-event budget of a run")
+      .def_readwrite("max_retries", &DynamicOptions::max_retries, "re-initialisations after an IDA failure")
+      .def_readwrite("linear_solver", &DynamicOptions::linear_solver, "'dense' or 'klu'")
+      .def_readwrite("start_time", &DynamicOptions::start_time, "s")
+      .def_readwrite("t_end", &DynamicOptions::t_end, "s, time limit of solve()")
+      .def_readwrite("settle_kinetic_energy", &DynamicOptions::settle_kinetic_energy, "J")
+      .def_readwrite("settle_speed", &DynamicOptions::settle_speed, "max |v_i|, m/s or rad/s")
+      .def_readwrite("settle_acceleration", &DynamicOptions::settle_acceleration,
+                     "max |v'_i|, m/s^2 or rad/s^2 (inf = not checked)")
+      .def_readwrite("settle_window", &DynamicOptions::settle_window, "s the criteria must hold")
+      .def_readwrite("settle_earliest", &DynamicOptions::settle_earliest,
+                     "s; settling is not tested before this nor before the last switching time")
+      .def_readwrite("record_history", &DynamicOptions::record_history)
+      .def_readwrite("history_every", &DynamicOptions::history_every, "record every N-th step")
+      .def_readwrite("history_interval", &DynamicOptions::history_interval,
+                     "s; > 0: sample at a fixed interval instead (interpolated)")
+      .def("validate", &DynamicOptions::validate, "Raises ValueError naming a bad field.")
+      .def("__repr__", &options_repr);
+
+  py::class_<DynamicSolver>(m, "DynamicSolver",
+                            "Constrained equations of motion (GGL index-2) on SUNDIALS IDA with contact events.")
+      .def(py::init<Model, DynamicOptions>(), py::arg("model"), py::arg("options") = DynamicOptions(),
+           "Copies the model; raises ValueError for bad options.")
+      .def_property_readonly("options", &DynamicSolver::options)
+      .def_property_readonly("model", &DynamicSolver::model)
+      .def(
+          "solve",
+          [](const DynamicSolver& s, const Vec& q0, const std::optional<Vec>& v0) {
+            const Vec v = v0 ? *v0 : Vec();
+            py::gil_scoped_release release;
+            return s.solve(q0, v);
+          },
+          py::arg("q0"), py::arg("v0") = py::none(),
+          "Equilibrium run from an assembled q0 (v0 = None: at rest). Status 'settled', 'not_settled' "
+          "(time limit) or 'failed'.")
+      .def(
+          "simulate",
+          [](const DynamicSolver& s, const Vec& q0, const std::optional<Vec>& v0, std::optional<double> t_end) {
+            const Vec v = v0 ? *v0 : Vec();
+            const double end = t_end ? *t_end : s.options().t_end;
+            py::gil_scoped_release release;
+            return s.simulate(q0, v, end);
+          },
+          py::arg("q0"), py::arg("v0") = py::none(), py::arg("t_end") = py::none(),
+          "Integrates to t_end (None: options.t_end) without the settle test. Status 'completed' or 'failed'.");
+}
+
 }  // namespace orthograsp_bindings

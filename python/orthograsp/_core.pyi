@@ -177,8 +177,79 @@ class Result:
 
 # ---- dynamic solver (issue 3) -------------------------------------------------------------
 # >>> dynamic section
+class DynamicOptions:
+    """Options of the dynamic solver (SI units); validated when a DynamicSolver is built."""
+    rtol: float  # 1e-6
+    atol_q: float  # 1e-9 m or rad
+    atol_v: float  # 1e-7 m/s or rad/s
+    atol_algebraic: float  # 1e-4, lambda and mu
+    max_order: int  # 5
+    max_step: float  # 0 = unlimited
+    initial_step: float  # 0 = IDA's estimate
+    max_steps: int  # 500000
+    max_events: int  # 20000
+    max_retries: int  # 2
+    linear_solver: str  # "dense" | "klu"
+    start_time: float  # 0
+    t_end: float  # 5 s
+    settle_kinetic_energy: float  # 1e-9 J
+    settle_speed: float  # 1e-4
+    settle_acceleration: float  # inf (not checked)
+    settle_window: float  # 0.05 s
+    settle_earliest: float  # 0 (and never before the last switching time)
+    record_history: bool  # False
+    history_every: int  # 1
+    history_interval: float  # 0 (> 0: fixed sampling interval)
+    def __init__(self) -> None: ...
+    def validate(self) -> None: ...
+
+class DynamicSolver:
+    """GGL index-2 equations of motion on SUNDIALS IDA; contact onsets, separations,
+    joint stops and hold releases as events. The GIL is released during a run."""
+    def __init__(self, model: Model, options: DynamicOptions = ...) -> None: ...
+    @property
+    def options(self) -> DynamicOptions: ...
+    @property
+    def model(self) -> Model: ...
+    def solve(self, q0: Array, v0: Optional[Array] = None) -> Result: ...
+    def simulate(self, q0: Array, v0: Optional[Array] = None, t_end: Optional[float] = None) -> Result: ...
 # <<< dynamic section
 
 # ---- static solver (issue 4) --------------------------------------------------------------
 # >>> static section
+class StaticOptions:
+    """Options of the static model. Lengths in m, energies in J; 'scaled' means
+    generalized force x length_scale / energy_scale (dimensionless)."""
+    backend: str                 # "ipopt" (reference) or "slsqp"
+    hessian: str                 # "exact" or "lbfgs" (Ipopt only)
+    tolerance: float             # backend tolerance, scaled problem (1e-10)
+    max_iterations: int          # per backend call (1000)
+    max_wall_time: float         # s per backend call (30)
+    constraint_tolerance: float  # |Phi|inf and inequality violation accepted, m / rad (1e-9)
+    kkt_tolerance: float         # projected gradient accepted, scaled (1e-7)
+    active_tolerance: float      # inequality active within this x its unit (1e-6)
+    length_scale: float          # m (1e-3)
+    energy_scale: float          # J; <= 0: max drive force x 10 length_scale (0)
+    stiffness_stages: List[float]  # K_c continuation, each stage from the last; [] = none
+    fixed_coordinates: List[int]   # indices into q kept at their start value
+    stability_tolerance: float   # relative, neutral band of the reduced Hessian (1e-9)
+    threads: int                 # multistart worker threads (Ipopt calls are serialised: MUMPS)
+    merge_tolerance: float       # m / rad, two end points closer are one minimum (1e-6)
+    contact_force_threshold: float  # N, a contact touches above this (0.5)
+    net_force_ratio: float       # holds: |net contact force| <= ratio x hold force (1e-2)
+    prune_starts: bool           # stop continuing starts whose object touches nothing
+    def __init__(self) -> None: ...
+
+class StaticSolver:
+    """min V(t=inf, q) s.t. Phi(q) = 0, lower <= h(q) <= upper. Results are verified by
+    our own checks; status "converged", "not_converged", "infeasible", "failed" (solve) or
+    also "no_grasp" (solve_multistart). Result.lam follows Phi_q^T lam = -grad V.
+    Result.stability.min_eigenvalue is in scaled units."""
+    def __init__(self, model: Model, options: StaticOptions = ...) -> None: ...
+    model: Model
+    options: StaticOptions
+    def solve(self, q0: Array) -> Result: ...
+    def solve_multistart(self, q0: Array, object_body: str, starts: Array) -> Result: ...
+
+def grid_starts(x_min: float, x_max: float, y_min: float, y_max: float, spacing: float) -> Array: ...
 # <<< static section
