@@ -127,13 +127,13 @@ StaticProblem::StaticProblem(const Model& model, const VectorXd& q_start, const 
 
 VectorXd StaticProblem::variables(const VectorXd& q) const {
   VectorXd x(num_variables());
-  for (int v = 0; v < num_variables(); ++v) x[v] = q[free_[v]] / coordinate_scale_[free_[v]];
+  for (int v = 0; v < num_variables(); ++v) x[v] = (q[free_[v]] - q_start_[free_[v]]) / coordinate_scale_[free_[v]];
   return x;
 }
 
 VectorXd StaticProblem::coordinates(const VectorXd& x) const {
   VectorXd q = q_start_;
-  for (int v = 0; v < num_variables(); ++v) q[free_[v]] = x[v] * coordinate_scale_[free_[v]];
+  for (int v = 0; v < num_variables(); ++v) q[free_[v]] += x[v] * coordinate_scale_[free_[v]];
   return q;
 }
 

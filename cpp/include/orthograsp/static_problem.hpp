@@ -2,13 +2,16 @@
 // optimiser that solves it (Drake's StaticEquilibriumProblem idea):
 //   min f(x) = V(inf, q(x)) / E   s.t.  g(x) = S^-1 Phi(q(x)) = 0,
 //                                      T^-1 lower <= T^-1 h(q(x)) <= T^-1 upper,
-// x = D^-1 q on the free coordinates (D = length_scale on x, y; 1 on phi), S and T the
+// x = D^-1 (q - q_start) on the free coordinates (centred: relative step tests see the
+// displacement, not the position) (D = length_scale on x, y; 1 on phi), S and T the
 // row units of Phi and h (length_scale for lengths, 1 for angles and sines). Backends
 // (static_ipopt.cpp, static_nlopt.cpp) see only this class; checks and stability
 // (static_verify.cpp, static_stability.cpp) work in SI on the model.
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -100,19 +103,18 @@ struct EquilibriumCheck {
   double kkt_residual = 0.0;          // ||D (grad V + Phi_q^T lambda + h_q^T mu)|| / E on free coordinates, inf-norm
   double multiplier_sign_violation = 0.0;  // scaled, of active inequalities' multipliers
   std::vector<int> active;            // active inequalities (within active_tolerance)
-  VectorXd lambda, mu;                // SI; mu has one entry per inequality (0 if inactive)
+  VectorXd lambda, mu;                // SI, least squares; mu has one entry per inequality (0 if inactive)
+  VectorXd lambda_scaled, mu_scaled;  // the same for the scaled problem
   bool ok(const StaticOptions& o) const {
     return constraint_residual <= o.constraint_tolerance && inequality_violation <= o.constraint_tolerance &&
            kkt_residual <= o.kkt_tolerance && multiplier_sign_violation <= o.kkt_tolerance;
   }
 };
 
-// Multipliers fitted by least squares (minimum norm when constraints are redundant) on
-// the free coordinates: Eq 17 extended by the active inequalities.
-void fit_multipliers(const StaticProblem& problem, const VectorXd& q, const std::vector<int>& active, VectorXd& lambda,
-                     VectorXd& mu);
-EquilibriumCheck check_equilibrium(const StaticProblem& problem, const VectorXd& q, const StaticOptions& options,
-                                   const VectorXd* lambda_si = nullptr, const VectorXd* mu_si = nullptr);
+// The multipliers are fitted by least squares (minimum norm when constraints are
+// redundant) on the free coordinates: Eq 17 extended by the active inequalities, so the
+// residual is the norm of the projected gradient whichever backend found q.
+EquilibriumCheck check_equilibrium(const StaticProblem& problem, const VectorXd& q, const StaticOptions& options);
 
 // Second-order check: Hessian of the Lagrangian reduced to the null space of the
 // Jacobian of the equalities and the strongly active inequalities (free coordinates,
@@ -131,5 +133,31 @@ struct BodyContactSummary {
 };
 BodyContactSummary body_contact_summary(const Model& model, const std::vector<ContactReport>& reports, int body,
                                         double threshold);
+
+// ---- continuation (static_continuation.cpp) ------------------------------------------
+// The state of one start as it moves through the stages of the chain.
+struct StageState {
+  VectorXd q;                  // current coordinates (SI)
+  int last_backend_stage = -1;  // chain index of the last backend call that ran
+  VectorXd backend_lambda;     // SI multipliers of Phi from that call (Ipopt), else empty
+  BackendOutcome last;          // that call's outcome
+  bool settled = false;        // no contact indented: later stages cannot move it
+  int starts = 1;              // starts merged into this state
+  std::string notes;           // failed stages, pruning
+  std::map<std::string, double> statistics;
+};
+
+// Runs the backend on chain[stage] from s.q; a failed intermediate stage keeps the
+// previous q (the next stage starts from the last good point).
+void run_stage(const Model& model, int stage, bool final_stage, StageState& s, const StaticOptions& options,
+               double energy_scale);
+
+// Verifies s at the final model and fills status, reason, q, multipliers, contacts,
+// reactions, stability and statistics.
+Result finish_static_result(const Model& model, const StageState& s, const StaticOptions& options,
+                            double energy_scale, int final_stage);
+
+// Runs fn(i) for i in [0, count) on `threads` threads (the caller's included).
+void parallel_for(int count, int threads, const std::function<void(int)>& fn);
 
 }  // namespace orthograsp

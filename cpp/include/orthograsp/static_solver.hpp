@@ -32,8 +32,9 @@ struct StaticOptions {
 
   // Acceptance by our own check, SI: m for lengths, rad for angles.
   double constraint_tolerance = 1e-9;
-  // Projected gradient residual, scaled: generalized force x length_scale / energy_scale.
-  double kkt_tolerance = 1e-6;
+  // Projected gradient residual, scaled: generalized force x length_scale / energy_scale
+  // (with the automatic energy scale, 1e-7 is 1e-6 of the largest drive force).
+  double kkt_tolerance = 1e-7;
   // An inequality counts as active within active_tolerance x its unit scale (m or rad
   // x length_scale/1 m for lengths: the default 1e-6 is 1e-9 m with length_scale 1 mm).
   double active_tolerance = 1e-6;
@@ -82,14 +83,20 @@ class StaticSolver {
   Result solve(const Eigen::VectorXd& q0) const;
 
   // Many starts: the object body's centre is placed at each row (x, y) of `starts`, the
-  // rest assembled from q0; all distinct minima go to Result.minima, the selected one
-  // (holds the object, stable preferred, then the lowest KKT residual) to Result.q.
+  // rest assembled from q0; all distinct converged points go to Result.minima, the
+  // selected one (holds the object, stable preferred, then the lowest KKT residual) to
+  // Result.q. Status "converged" with a selected grasp, "no_grasp" when points converged
+  // but none holds the object (Result.q: the lowest KKT residual), "failed" when none
+  // converged. A point holds the object when contacts with normal force above
+  // contact_force_threshold touch it from at least two other bodies and the net contact
+  // force on it is at most net_force_ratio x its hold force.
   Result solve_multistart(const Eigen::VectorXd& q0, const std::string& object_body,
                           const Eigen::MatrixXd& starts) const;
 
  private:
   Model model_;
   StaticOptions options_;
+  std::vector<Model> chain_;  // continuation stages, ending with model_ itself
 };
 
 }  // namespace orthograsp

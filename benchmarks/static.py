@@ -1,0 +1,100 @@
+"""Static solver timings (prints only; nothing here asserts a time).
+
+* the exemplary hand case (CONCEPT.md §6: its start grid, K_c continuation, object spin
+  fixed) per backend, Ipopt with the exact Hessian and with L-BFGS, and per multistart
+  size (the first k starts of the grid);
+* a small four-bar (9 coordinates) single solve, to show the per-call floor.
+
+Run:  ORTHOGRASP_CORE_PATH=build/static/bindings PYTHONPATH=python python3 benchmarks/static.py
+Set OPENBLAS_NUM_THREADS=1: MUMPS calls BLAS, and threaded OpenBLAS on a busy 2-core
+machine only adds contention for these tiny factorizations.
+"""
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "python"))
+
+import orthograsp as og  # noqa: E402
+
+REPEATS = int(os.environ.get("REPEATS", "3"))
+
+VARIANTS = [("ipopt", "exact"), ("ipopt", "lbfgs"), ("slsqp", "exact")]
+
+
+def best_of(fn, repeats=REPEATS):
+    best, out = float("inf"), None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def line(label, wall, r):
+    st = r.statistics
+    calls = st.get("backend_calls", 0.0)
+    per_call = st.get("backend_time", 0.0) / calls * 1e3 if calls else float("nan")
+    iters = st.get("iterations", 0.0)
+    per_iter = st.get("backend_time", 0.0) / iters * 1e3 if iters else float("nan")
+    print(f"{label:34s} {wall * 1e3:9.1f} ms  status={r.status:10s} calls={calls:4.0f} "
+          f"iter={iters:5.0f} f-evals={st.get('objective_evaluations', 0):6.0f} "
+          f"h-evals={st.get('hessian_evaluations', 0):5.0f}  {per_call:6.2f} ms/call {per_iter:6.3f} ms/iter  "
+          f"kept={st.get('starts_kept', float('nan')):3.0f} minima={st.get('distinct_minima', float('nan')):3.0f}")
+
+
+def hand_case():
+    from orthograsp import solve
+    from orthograsp.concepts import build, exemplary
+
+    built = build(exemplary(), "static")
+    opts = solve.static_options(built)
+    starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
+    m = built.model
+    print(f"hand case: {m.num_coordinates} coordinates, {m.num_constraints} equalities, "
+          f"{len(m.inequality_names)} inequalities, {len(m.contact_names)} contacts, {len(starts)} starts, "
+          f"stages {list(opts.stiffness_stages)} + model")
+    for backend, hessian in VARIANTS:
+        opts.backend, opts.hessian = backend, hessian
+        solver = og.StaticSolver(m, opts)
+        for k in (1, 6, 14, len(starts)):
+            wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts[:k]))
+            line(f"{backend}/{hessian} starts={k}", wall, r)
+    opts.backend, opts.hessian = "ipopt", "exact"
+    for threads in (1, 2):
+        opts.threads = threads
+        solver = og.StaticSolver(m, opts)
+        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+        line(f"ipopt/exact threads={threads}", wall, r)
+    opts.threads = 1
+    opts.stiffness_stages = []
+    solver = og.StaticSolver(m, opts)
+    wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+    line("ipopt/exact no continuation", wall, r)
+
+
+def four_bar_case():
+    from conftest import four_bar_guess, four_bar_spec
+
+    s = four_bar_spec()
+    s.add_joint_spring("rocker_spring", "D", 0.5, rest=1.3)
+    s.add_constant_torque("input", "crank", 0.02)
+    model = og.Model(s)
+    q0 = four_bar_guess(model, 0.8)
+    print("four-bar: 9 coordinates, 8 equalities, single solve")
+    for backend, hessian in VARIANTS:
+        o = og.StaticOptions()
+        o.backend, o.hessian = backend, hessian
+        solver = og.StaticSolver(model, o)
+        wall, r = best_of(lambda: solver.solve(q0), repeats=10)
+        line(f"{backend}/{hessian}", wall, r)
+
+
+if __name__ == "__main__":
+    four_bar_case()
+    try:
+        hand_case()
+    except ImportError as e:  # the concept builder is another issue's work
+        print(f"hand case skipped: {e}")

@@ -1,0 +1,157 @@
+// One start through the continuation chain (K_c stages, then the model as given), and
+// the verdict on where it ended, measured by our own checks.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "orthograsp/static_problem.hpp"
+
+namespace orthograsp {
+
+namespace {
+
+constexpr double kStaticTime = kInf;
+
+void add(std::map<std::string, double>& stats, const std::string& key, double value) { stats[key] += value; }
+
+bool any_contact_indented(const Model& m, const VectorXd& q) {
+  const VectorXd v = VectorXd::Zero(q.size());
+  for (const ContactReport& r : contact_reports(m, kStaticTime, q, v, VectorXd()))
+    if (r.indentation > 0.0) return true;
+  return false;
+}
+
+std::string format(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void run_stage(const Model& model, int stage, bool final_stage, StageState& s, const StaticOptions& options,
+               double energy_scale) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StaticProblem problem(model, s.q, options.fixed_coordinates, options.length_scale, energy_scale);
+  BackendSettings settings;
+  settings.tolerance = options.tolerance;
+  settings.constraint_tolerance = 1e-2 * options.constraint_tolerance / options.length_scale;
+  settings.max_iterations = options.max_iterations;
+  settings.max_wall_time = options.max_wall_time;
+  settings.exact_hessian = options.hessian == StaticHessian::Exact;
+  const VectorXd x0 = problem.variables(s.q);
+  BackendOutcome out = options.backend == StaticBackend::Ipopt ? solve_with_ipopt(problem, x0, settings)
+                                                               : solve_with_slsqp(problem, x0, settings);
+  add(s.statistics, "backend_calls", 1);
+  add(s.statistics, "iterations", out.iterations);
+  add(s.statistics, "objective_evaluations", out.objective_evaluations);
+  add(s.statistics, "gradient_evaluations", out.gradient_evaluations);
+  add(s.statistics, "constraint_evaluations", out.constraint_evaluations);
+  add(s.statistics, "jacobian_evaluations", out.jacobian_evaluations);
+  add(s.statistics, "hessian_evaluations", out.hessian_evaluations);
+
+  const bool finite = out.x.allFinite() && out.x.size() == x0.size();
+  if (finite && (out.backend_success || final_stage)) {
+    s.q = problem.coordinates(out.x);
+    s.last_backend_stage = stage;
+    s.backend_lambda = out.lambda.size() == problem.num_equalities() && out.lambda.allFinite()
+                           ? problem.equality_multipliers_si(out.lambda)
+                           : VectorXd();
+    s.settled = !final_stage && out.backend_success && !any_contact_indented(model, s.q);
+  } else {
+    s.notes += "stage " + std::to_string(stage) + " failed (" + out.message + ", code " + std::to_string(out.code) +
+               "), continued from the previous point; ";
+    add(s.statistics, "failed_stages", 1);
+  }
+  s.last = out;
+  add(s.statistics, "backend_time", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+Result finish_static_result(const Model& model, const StageState& s, const StaticOptions& options,
+                            double energy_scale, int final_stage) {
+  Result r;
+  r.q = s.q;
+  r.v = VectorXd::Zero(s.q.size());
+  r.statistics = s.statistics;
+  const StaticProblem problem(model, s.q, options.fixed_coordinates, options.length_scale, energy_scale);
+  const EquilibriumCheck check = check_equilibrium(problem, s.q, options);
+  const bool ran_final = s.last_backend_stage == final_stage;
+  // Settled earlier (no contact indented): the stiffness stages cannot change the point,
+  // so the last successful backend call counts for the final model too.
+  const bool backend_ok = (ran_final || s.settled) && s.last.backend_success;
+  const bool feasible = check.constraint_residual <= options.constraint_tolerance &&
+                        check.inequality_violation <= options.constraint_tolerance;
+  const std::string backend = (options.backend == StaticBackend::Ipopt ? "Ipopt " : "SLSQP ") + s.last.message +
+                              " (code " + std::to_string(s.last.code) + ")";
+  const std::string measured = "|Phi|inf " + format(check.constraint_residual) + " m, inequality violation " +
+                               format(check.inequality_violation) + ", KKT residual " + format(check.kkt_residual) +
+                               (check.multiplier_sign_violation > 0 ? ", wrong-sign multiplier " +
+                                                                          format(check.multiplier_sign_violation)
+                                                                    : std::string());
+  if (check.ok(options)) {
+    r.status = "converged";
+    r.success = true;
+    r.reason = "equilibrium verified: " + measured + "; backend: " + backend;
+    if (!backend_ok) r.reason += " (accepted on our own checks)";
+  } else if (!feasible && s.last.message == "Infeasible_Problem_Detected") {
+    r.status = "infeasible";
+    r.reason = "backend reports an infeasible problem: " + backend + "; " + measured;
+  } else if (feasible) {
+    r.status = "not_converged";
+    r.reason = "feasible but not stationary: " + measured + "; backend: " + backend;
+  } else {
+    r.status = "failed";
+    r.reason = "constraints not met: " + measured + "; backend: " + backend;
+  }
+  if (!s.notes.empty()) r.reason += "; " + s.notes;
+
+  // Multipliers: the backend's (Ipopt) when it solved the final model, else Eq 17's
+  // least-squares fit; both follow Phi_q^T lambda = -grad V.
+  const bool backend_multipliers = ran_final && s.backend_lambda.size() == model.num_constraints();
+  r.lambda = backend_multipliers ? s.backend_lambda : check.lambda;
+  r.contacts = contact_reports(model, kStaticTime, s.q, r.v, VectorXd());
+  r.reactions = joint_reactions(model, s.q, r.lambda);
+  if (r.success)
+    r.stability = evaluate_stability(problem, s.q, check, options);
+  else
+    r.stability.verdict = "not evaluated: " + r.status;
+
+  auto& st = r.statistics;
+  st["energy"] = potential_energy(model, kStaticTime, s.q);
+  st["energy_scale"] = energy_scale;
+  st["constraint_residual"] = check.constraint_residual;
+  st["inequality_violation"] = check.inequality_violation;
+  st["kkt_residual"] = check.kkt_residual;
+  st["active_inequalities"] = static_cast<double>(check.active.size());
+  st["backend_code"] = s.last.code;
+  st["multipliers_from_backend"] = backend_multipliers ? 1.0 : 0.0;
+  if (backend_multipliers && check.lambda.size() > 0) {
+    // How far the backend's multipliers are from the least-squares (Eq 17) ones.
+    const double scale = std::max(1.0, check.lambda.cwiseAbs().maxCoeff());
+    st["multiplier_difference"] = (s.backend_lambda - check.lambda).cwiseAbs().maxCoeff() / scale;
+  }
+  st["min_eigenvalue"] = r.stability.min_eigenvalue;
+  return r;
+}
+
+void parallel_for(int count, int threads, const std::function<void(int)>& fn) {
+  const int workers = std::max(1, std::min(threads, count));
+  if (workers == 1) {
+    for (int i = 0; i < count; ++i) fn(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  auto work = [&]() {
+    for (int i = next++; i < count; i = next++) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace orthograsp
