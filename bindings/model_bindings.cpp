@@ -49,6 +49,13 @@ const char* law_name(ContactLawType t) {
   return "?";
 }
 
+template <class T>
+std::vector<std::string> names_of(const std::vector<T>& items) {
+  std::vector<std::string> r;
+  for (const auto& item : items) r.push_back(item.name);
+  return r;
+}
+
 const char* joint_type_name(JointType t) {
   switch (t) {
     case JointType::Revolute: return "revolute";
@@ -386,42 +393,12 @@ void bind_model(py::module_& m) {
       .def_property_readonly("num_bodies", &Model::num_bodies, "Including ground.")
       .def_property_readonly("num_coordinates", &Model::num_coordinates)
       .def_property_readonly("num_constraints", &Model::num_constraints)
-      .def_property_readonly("body_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& b : md.bodies()) r.push_back(b.name);
-                               return r;
-                             })
-      .def_property_readonly("point_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& p : md.points()) r.push_back(p.name);
-                               return r;
-                             })
-      .def_property_readonly("joint_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& j : md.joints()) r.push_back(j.name);
-                               return r;
-                             })
-      .def_property_readonly("force_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& f : md.forces()) r.push_back(f.name);
-                               return r;
-                             })
-      .def_property_readonly("contact_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& c : md.contacts()) r.push_back(c.name);
-                               return r;
-                             })
-      .def_property_readonly("inequality_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& c : md.inequalities()) r.push_back(c.name);
-                               return r;
-                             })
+      .def_property_readonly("body_names", [](const Model& md) { return names_of(md.bodies()); })
+      .def_property_readonly("point_names", [](const Model& md) { return names_of(md.points()); })
+      .def_property_readonly("joint_names", [](const Model& md) { return names_of(md.joints()); })
+      .def_property_readonly("force_names", [](const Model& md) { return names_of(md.forces()); })
+      .def_property_readonly("contact_names", [](const Model& md) { return names_of(md.contacts()); })
+      .def_property_readonly("inequality_names", [](const Model& md) { return names_of(md.inequalities()); })
       .def_property_readonly("inequality_bounds",
                              [](const Model& md) {
                                Eigen::MatrixXd b(md.inequalities().size(), 2);
@@ -528,12 +505,7 @@ void bind_model(py::module_& m) {
              return d;
            },
            py::arg("name"), "Shape geometry in its body's frame.")
-      .def_property_readonly("shape_names",
-                             [](const Model& md) {
-                               std::vector<std::string> r;
-                               for (const auto& s : md.shapes()) r.push_back(s.name);
-                               return r;
-                             })
+      .def_property_readonly("shape_names", [](const Model& md) { return names_of(md.shapes()); })
       .def("parameter", &Model::parameter, py::arg("name"))
       .def_property_readonly("switching_times", &Model::switching_times)
       .def("__repr__", [](const Model& md) {
