@@ -267,8 +267,9 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
         require_finite(what, "torque", f.torque);
         break;
     }
-    if ((f.type == ForceType::BodyHold || f.type == ForceType::JointHold || f.type == ForceType::ConstantForce ||
-         f.type == ForceType::ConstantTorque) &&
+    // A load or a body hold on ground would do nothing; a joint hold acts on both of the
+    // joint's bodies, one of which may be ground.
+    if ((f.type == ForceType::BodyHold || f.type == ForceType::ConstantForce || f.type == ForceType::ConstantTorque) &&
         r.body_a == 0)
       fail(what, "acts on ground");
     forces_.push_back(r);

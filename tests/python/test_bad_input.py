@@ -124,3 +124,20 @@ def test_impossible_closure_is_an_assembly_error():
     with pytest.raises(og.AssemblyError, match="joint '"):
         og.assemble(m, np.zeros(9), joints={"O": 0.3})
     assert issubclass(og.AssemblyError, RuntimeError) and issubclass(og.ModelError, ValueError)
+
+
+def test_joint_hold_on_a_grounded_joint_is_accepted():
+    """A joint hold acts on both of its joint's bodies; one of them may be ground."""
+    s = og.ModelSpec("r")
+    s.add_body("link", 0.1, 1e-4, com=[0.05, 0])
+    s.add_point("ground", "p", [0, 0])
+    s.add_point("link", "p", [0, 0])
+    s.add_revolute("j", "ground/p", "link/p")
+    s.add_joint_hold("h", "j", 0.3, 10.0, 0.1, 0.15)
+    m = og.Model(s)
+    q = og.assemble(m, np.array([0.05, 0.0, 0.0]), joints={"j": 0.0})
+    assert og.potential_energy(m, 0.0, q) == pytest.approx(0.5 * 10.0 * 0.3**2)
+    assert og.potential_energy(m, 0.2, q) == 0.0  # released
+    with pytest.raises(ValueError, match="force element 'push'.*acts on ground"):
+        s.add_constant_force("push", "ground/p", [1.0, 0.0])
+        og.Model(s)
