@@ -104,6 +104,8 @@ def evaluate(text: str, variables: Mapping[str, float]) -> float:
             if isinstance(node.op, ast.Pow) and abs(right) > 64:
                 raise ExpressionError("exponent too large (|exponent| > 64)")
             return _BINARY[type(node.op)](left, right)
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.BitXor):
+            raise ExpressionError("'^' is not allowed: write powers as '**'")
         if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
             return _UNARY[type(node.op)](ev(node.operand))
         if isinstance(node, ast.BoolOp):

@@ -1,0 +1,192 @@
+"""Resolved concept (SI) -> kernel ModelSpec / Model, and the assembled start state.
+
+The builder is generic: it knows nothing about hands. Per model kind:
+
+* static : actuators at their final (constant) pressure, no holds, no friction (the
+  static model is frictionless [P]), no joint stops (limits are inequalities);
+* dynamic: actuators with their ramp profile, holds, friction, joint stops.
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, List, Tuple
+
+import numpy as np
+
+from .. import _core
+from .schema import ConceptError, Resolved
+
+__all__ = ["GeometryError", "build_spec", "build_model", "start_state", "initial_guess", "Built", "build"]
+
+
+class GeometryError(ConceptError):
+    """The concept's geometry cannot be assembled (loops do not close, wrong branch, limits)."""
+
+
+def _rot(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s], [s, c]])
+
+
+def build_spec(rc: Resolved) -> "_core.ModelSpec":
+    dyn = rc.kind == "dynamic"
+    s = _core.ModelSpec(rc.name)
+    for b in rc.bodies.values():
+        if b.name != "ground":
+            s.add_body(b.name, b.mass, b.inertia, com=list(b.com))
+    for b in rc.bodies.values():
+        for pname, xy in b.points.items():
+            s.add_point(b.name, pname, list(xy))
+    for j in rc.joints.values():
+        lo, hi = j.kernel_limits()
+        ks, cs = (j.stop_stiffness, j.stop_damping) if dyn else (0.0, 0.0)
+        if j.type == "revolute":
+            s.add_revolute(j.name, j.a, j.b, lower=lo, upper=hi, stop_stiffness=ks, stop_damping=cs)
+        else:
+            s.add_prismatic(j.name, j.a, j.b, axis=list(j.axis), angle=j.angle, lower=lo, upper=hi,
+                            stop_stiffness=ks, stop_damping=cs)
+    for sp in rc.springs.values():
+        j = rc.joints[sp.joint]
+        s.add_joint_spring(f"spring_{sp.name}", sp.joint, sp.stiffness, rest=j.to_kernel(sp.rest),
+                           damping=sp.damping if dyn else 0.0)
+    for a in rc.actuators.values():
+        if dyn and a.dynamic_profile != "constant":
+            s.add_actuator(a.name, a.a, a.b, a.area, a.pressure, profile=a.dynamic_profile, start_value=0.0,
+                           start_time=a.ramp_start, end_time=a.ramp_end)
+        else:
+            s.add_actuator(a.name, a.a, a.b, a.area, a.pressure)
+    for sh in rc.shapes.values():
+        if sh.type == "circle":
+            s.add_circle(sh.name, sh.body, list(sh.a), sh.radius)
+        else:
+            s.add_segment(sh.name, sh.body, list(sh.a), list(sh.b))
+    for c in rc.contacts.values():
+        s.add_contact(c.name, c.circle, c.segment, law=c.law, stiffness=c.stiffness, exponent=c.exponent,
+                      restitution=c.restitution, onset_velocity_floor=c.onset_velocity_floor,
+                      friction=c.friction if dyn else 0.0, transition_velocity=c.transition_velocity)
+    for q in rc.inequalities.values():
+        if q.type == "point_line_distance":
+            s.add_point_line_distance(q.name, q.p1, q.p2, q.p3, lower=q.lower, upper=q.upper)
+        elif q.type == "turn_sine":
+            s.add_turn_sine(q.name, q.p1, q.p2, q.p3, lower=q.lower, upper=q.upper)
+        else:
+            s.add_contact_gap(q.name, q.contact, lower=q.lower, upper=q.upper)
+    if dyn:
+        for h in rc.holds.values():
+            if h.type == "body":
+                s.add_body_hold(h.name, h.point, list(h.target), h.angle, h.stiffness, h.damping,
+                                h.angular_stiffness, h.angular_damping, h.release_time)
+            else:
+                j = rc.joints[h.joint]
+                s.add_joint_hold(h.name, h.joint, j.to_kernel(h.target_value), h.stiffness, h.damping,
+                                 h.release_time)
+    return s
+
+
+def build_model(rc: Resolved) -> "_core.Model":
+    try:
+        return _core.Model(build_spec(rc))
+    except ValueError as exc:  # ModelError
+        raise ConceptError(rc.source, "", f"the kernel rejects the model: {exc}") from None
+
+
+def initial_guess(rc: Resolved, model: "_core.Model") -> np.ndarray:
+    """Forward kinematics over a spanning tree of the joints, from the start values and
+    guesses (unknown joint coordinates 0); loops are left open for the assembly to close."""
+    pose: Dict[str, Tuple[np.ndarray, float]] = {"ground": (np.zeros(2), 0.0)}
+    values = {**rc.start.guess, **rc.start.joints}
+    obj = rc.metrics.object
+    pose[obj] = (np.array(rc.start.object, dtype=float), 0.0)
+
+    def local(ref: str) -> np.ndarray:
+        body, p = ref.split("/")
+        return np.array(rc.bodies[body].points[p], dtype=float)
+
+    progress = True
+    while progress:
+        progress = False
+        for j in rc.joints.values():
+            ba, bb = j.a.split("/")[0], j.b.split("/")[0]
+            if (ba in pose) == (bb in pose):
+                continue
+            coord = j.to_kernel(values[j.name]) if j.name in values else (0.0 if j.type == "revolute" else 0.0)
+            if j.type == "prismatic" and j.name not in values:
+                lo, hi = j.kernel_limits()
+                coord = 0.5 * (lo + hi) if math.isfinite(lo) and math.isfinite(hi) else 0.0
+            if ba in pose:
+                oa, aa = pose[ba]
+                pa = oa + _rot(aa) @ local(j.a)
+                if j.type == "revolute":
+                    ab, pb = aa + coord, pa
+                else:
+                    ab = aa + j.angle
+                    pb = pa + coord * (_rot(aa) @ np.array(j.axis))
+                pose[bb] = (pb - _rot(ab) @ local(j.b), ab)
+            else:
+                ob, ab = pose[bb]
+                pb = ob + _rot(ab) @ local(j.b)
+                if j.type == "revolute":
+                    aa, pa = ab - coord, pb
+                else:
+                    aa = ab - j.angle
+                    pa = pb - coord * (_rot(aa) @ np.array(j.axis))
+                pose[ba] = (pa - _rot(aa) @ local(j.a), aa)
+            progress = True
+    q = np.zeros(model.num_coordinates)
+    for name in model.body_names[1:]:
+        if name not in pose:
+            raise GeometryError(rc.source, "joints", f"body '{name}' is not connected to ground by any joint")
+        o, a = pose[name]
+        i = model.coordinate_index(name)
+        q[i:i + 2] = o + _rot(a) @ np.array(rc.bodies[name].com)
+        q[i + 2] = a
+    return q
+
+
+def start_state(rc: Resolved, model: "_core.Model") -> np.ndarray:
+    """The assembled start configuration (SI): start joints prescribed, object placed,
+    loops closed from the guess; checked against the joint limits and inequalities."""
+    guess = initial_guess(rc, model)
+    joints = {name: rc.joints[name].to_kernel(v) for name, v in rc.start.joints.items()}
+    obj = rc.metrics.object
+    bodies = {f"{obj}.x": rc.start.object[0], f"{obj}.y": rc.start.object[1], f"{obj}.phi": 0.0}
+    try:
+        q = np.asarray(_core.assemble(model, guess, joints=joints, bodies=bodies))
+    except (RuntimeError, ValueError) as exc:
+        raise GeometryError(rc.source, "start", f"impossible geometry: {exc}") from None
+    check_configuration(rc, model, q, "start")
+    return q
+
+
+def check_configuration(rc: Resolved, model: "_core.Model", q: np.ndarray, path: str,
+                        tolerance: float = 1e-9) -> None:
+    """Raise GeometryError if q violates closure, a joint limit or an inequality."""
+    res = np.abs(np.asarray(_core.constraint_residual(model, q)))
+    if res.size and res.max() > 1e-8:
+        raise GeometryError(rc.source, path, f"impossible geometry: loops do not close (|Phi| = {res.max():.3g})")
+    h = np.asarray(_core.inequality_values(model, q))
+    bounds = np.asarray(model.inequality_bounds)
+    for k, name in enumerate(model.inequality_names):
+        lo, hi = bounds[k]
+        scale = max(1.0, abs(lo) if math.isfinite(lo) else 0.0, abs(hi) if math.isfinite(hi) else 0.0)
+        if h[k] < lo - tolerance * scale or h[k] > hi + tolerance * scale:
+            raise GeometryError(rc.source, path,
+                                f"impossible geometry: inequality '{name}' = {h[k]:.6g} outside [{lo:.6g}, {hi:.6g}]"
+                                " (SI units)")
+
+
+class Built:
+    """A concept resolved and built for one model kind: resolved data, model and start."""
+
+    def __init__(self, rc: Resolved):
+        self.rc = rc
+        self.model = build_model(rc)
+        self.q0 = start_state(rc, self.model)
+
+    @property
+    def kind(self) -> str:
+        return self.rc.kind
+
+
+def build(concept, kind: str = "static") -> Built:
+    return Built(concept.resolve(kind))

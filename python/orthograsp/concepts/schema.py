@@ -1,0 +1,923 @@
+"""Concept files: TOML in the file's units -> a validated description in SI units.
+
+The schema is documented in docs/concept_schema.md. :func:`load_concept` reads and
+checks a file (or a shipped concept by name); :meth:`Concept.resolve` evaluates every
+expression for one model kind ("static" or "dynamic") with parameter overrides and
+returns a :class:`Resolved` description in SI units (m, kg, s, N, rad, Pa), which
+:mod:`orthograsp.concepts.builder` turns into a kernel ``ModelSpec``.
+
+Every problem raises :class:`ConceptError` (a ``ValueError``) whose message names the
+file, the field path (e.g. ``joints.mcp.lower``) and the reason.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from .expressions import ExpressionError, check_identifier, evaluate
+
+__all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
+
+MODEL_KINDS = ("static", "dynamic")
+
+
+class ConceptError(ValueError):
+    """A concept file (or an override) is invalid. The message names file, field and reason."""
+
+    def __init__(self, source: str, path: str, reason: str):
+        self.source, self.path, self.reason = source, path, reason
+        where = f"{source}: {path}: " if path else f"{source}: "
+        super().__init__(where + reason)
+
+
+# ---- units -------------------------------------------------------------------------------
+# Factor from the file's unit to SI for every quantity kind. contact_stiffness is special:
+# its factor depends on the exponent n (N/mm^n = 1000^n N/m^n).
+UNITS: Dict[str, Dict[str, float]] = {
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3},
+    "angle": {"rad": 1.0, "deg": math.pi / 180.0},
+    "mass": {"kg": 1.0, "g": 1e-3},
+    "inertia": {"kg*m^2": 1.0, "kg*mm^2": 1e-6, "g*mm^2": 1e-9, "g*cm^2": 1e-7},
+    "time": {"s": 1.0, "ms": 1e-3},
+    "force": {"N": 1.0},
+    "pressure": {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6},
+    "torsional_stiffness": {"N*m/rad": 1.0, "N*mm/rad": 1e-3},
+    "torsional_damping": {"N*m*s/rad": 1.0, "N*mm*s/rad": 1e-3},
+    "linear_stiffness": {"N/m": 1.0, "N/mm": 1e3},
+    "linear_damping": {"N*s/m": 1.0, "N*s/mm": 1e3},
+    "velocity": {"m/s": 1.0, "mm/s": 1e-3},
+    "energy": {"J": 1.0, "mJ": 1e-3, "N*mm": 1e-3},
+    "contact_stiffness": {"N/m^n": 1.0, "N/mm^n": 1.0},
+}
+DIMENSIONLESS = "1"
+
+
+# ---- resolved description (SI) ---------------------------------------------------------------
+@dataclass
+class RBody:
+    name: str
+    mass: float = 0.0
+    inertia: float = 0.0
+    com: Tuple[float, float] = (0.0, 0.0)
+    points: Dict[str, Tuple[float, float]] = field(default_factory=dict)
+    outline: List[Tuple[float, float]] = field(default_factory=list)
+
+
+@dataclass
+class RJoint:
+    name: str
+    type: str  # revolute | prismatic
+    a: str
+    b: str
+    sign: float = 1.0
+    zero: float = 0.0  # reported = sign * coordinate - zero
+    lower: float = -math.inf  # reported convention, SI
+    upper: float = math.inf
+    axis: Tuple[float, float] = (1.0, 0.0)
+    angle: float = 0.0
+    stop_stiffness: float = 0.0
+    stop_damping: float = 0.0
+
+    def to_kernel(self, reported: float) -> float:
+        return self.sign * (reported + self.zero)
+
+    def from_kernel(self, coordinate: float) -> float:
+        return self.sign * coordinate - self.zero
+
+    def kernel_limits(self) -> Tuple[float, float]:
+        lo, hi = self.to_kernel(self.lower), self.to_kernel(self.upper)
+        return (lo, hi) if lo <= hi else (hi, lo)
+
+
+@dataclass
+class RSpring:
+    name: str
+    joint: str
+    stiffness: float
+    rest: float  # reported convention
+    damping: float
+
+
+@dataclass
+class RActuator:
+    name: str
+    a: str
+    b: str
+    area: float
+    pressure: float
+    dynamic_profile: str
+    ramp_start: float
+    ramp_end: float
+
+    @property
+    def force(self) -> float:
+        return self.area * self.pressure
+
+
+@dataclass
+class RShape:
+    name: str
+    type: str
+    body: str
+    a: Tuple[float, float]
+    b: Tuple[float, float] = (0.0, 0.0)
+    radius: float = 0.0
+
+
+@dataclass
+class RContact:
+    name: str
+    circle: str
+    segment: str
+    group: str
+    law: str
+    stiffness: float
+    exponent: float
+    restitution: float
+    onset_velocity_floor: float
+    friction: float
+    transition_velocity: float
+
+
+@dataclass
+class RInequality:
+    name: str
+    type: str
+    p1: str = ""
+    p2: str = ""
+    p3: str = ""
+    contact: str = ""
+    lower: float = -math.inf
+    upper: float = math.inf
+
+
+@dataclass
+class RHold:
+    name: str
+    type: str  # body | joint
+    point: str = ""
+    joint: str = ""
+    target: Tuple[float, float] = (0.0, 0.0)
+    target_value: float = 0.0  # joint hold, reported convention
+    angle: float = 0.0
+    stiffness: float = 0.0
+    damping: float = 0.0
+    angular_stiffness: float = 0.0
+    angular_damping: float = 0.0
+    release_time: float = math.inf
+
+
+@dataclass
+class RStart:
+    joints: Dict[str, float]  # reported convention, SI
+    guess: Dict[str, float]
+    object: Tuple[float, float]
+
+
+@dataclass
+class RMetrics:
+    object: str
+    mcp_joint: str
+    pip_joint: str
+    pip_contacts: List[str]
+    actuator: str
+    cylinder_joint: str
+    pull_friction_coefficient: float
+
+
+@dataclass
+class RStatic:
+    backend: str
+    continuation: List[float]
+    fixed: List[str]
+    tolerance: Optional[float]  # None: the solver's default
+    kkt_tolerance: Optional[float]
+    constraint_tolerance: Optional[float]
+    starts: List[Tuple[float, float]]  # object centres, m
+    min_contact_force: float
+    max_net_force_ratio: float
+    closure_tolerance: float
+
+
+@dataclass
+class RDynamic:
+    t_end: float
+    settle_kinetic_energy: float
+    settle_speed: float
+    settle_window: float
+    rtol: float
+    atol: float
+
+
+@dataclass
+class Resolved:
+    """A concept evaluated for one model kind, in SI units."""
+
+    name: str
+    source: str
+    kind: str
+    parameters: Dict[str, float]  # effective values, file units
+    variables: Dict[str, float]  # parameters + derived, file units
+    bodies: Dict[str, RBody]
+    joints: Dict[str, RJoint]
+    springs: Dict[str, RSpring]
+    actuators: Dict[str, RActuator]
+    shapes: Dict[str, RShape]
+    contacts: Dict[str, RContact]
+    inequalities: Dict[str, RInequality]
+    holds: Dict[str, RHold]
+    start: RStart
+    metrics: RMetrics
+    static: RStatic
+    dynamic: RDynamic
+    length_unit: float  # SI factor of the file's length unit (for reports)
+
+    def contact_group(self, group: str) -> List[str]:
+        return [c.name for c in self.contacts.values() if c.group == group]
+
+
+# ---- the reader: typed access with field paths ------------------------------------------------
+class _Reader:
+    def __init__(self, source: str, units: Mapping[str, float], variables: Mapping[str, float]):
+        self.source = source
+        self.units = units  # kind -> SI factor
+        self.variables = variables
+
+    def error(self, path: str, reason: str) -> ConceptError:
+        return ConceptError(self.source, path, reason)
+
+    def table(self, value: Any, path: str, required: bool = True) -> Dict[str, Any]:
+        if value is None:
+            if required:
+                raise self.error(path, "missing table")
+            return {}
+        if not isinstance(value, dict):
+            raise self.error(path, f"expected a table, got {type(value).__name__}")
+        return value
+
+    def keys(self, table: Mapping[str, Any], path: str, allowed: Sequence[str], required: Sequence[str] = ()):
+        for key in table:
+            if key not in allowed:
+                raise self.error(f"{path}.{key}" if path else key,
+                                 f"unknown field (allowed: {', '.join(allowed)})")
+        for key in required:
+            if key not in table:
+                raise self.error(f"{path}.{key}" if path else key, "missing field")
+
+    def raw_number(self, value: Any, path: str) -> float:
+        if isinstance(value, bool):
+            raise self.error(path, "expected a number or an expression string, got a boolean")
+        if isinstance(value, (int, float)):
+            x = float(value)
+        elif isinstance(value, str):
+            try:
+                x = evaluate(value, self.variables)
+            except ExpressionError as exc:
+                raise self.error(path, str(exc)) from None
+        else:
+            raise self.error(path, f"expected a number or an expression string, got {type(value).__name__}")
+        if math.isnan(x):
+            raise self.error(path, "is NaN")
+        return x
+
+    def number(self, table: Mapping[str, Any], key: str, path: str, kind: str, default: Any = None,
+               finite: bool = True, positive: bool = False, nonnegative: bool = False) -> float:
+        p = f"{path}.{key}"
+        if key not in table:
+            if default is None:
+                raise self.error(p, "missing field")
+            x = float(default) if not isinstance(default, str) else self.raw_number(default, p)
+        else:
+            x = self.raw_number(table[key], p)
+        if finite and not math.isfinite(x):
+            raise self.error(p, f"must be finite, got {x}")
+        if positive and not x > 0:
+            raise self.error(p, f"must be > 0, got {x}")
+        if nonnegative and not x >= 0:
+            raise self.error(p, f"must be >= 0, got {x}")
+        return x * self._factor(kind)
+
+    def _factor(self, kind: str) -> float:
+        return 1.0 if kind == DIMENSIONLESS else self.units[kind]
+
+    def vec2(self, table: Mapping[str, Any], key: str, path: str, kind: str, default=None) -> Tuple[float, float]:
+        p = f"{path}.{key}"
+        if key not in table:
+            if default is None:
+                raise self.error(p, "missing field")
+            return tuple(default)
+        value = table[key]
+        return self.vec2_value(value, p, kind)
+
+    def vec2_value(self, value: Any, p: str, kind: str) -> Tuple[float, float]:
+        if not isinstance(value, list) or len(value) != 2:
+            raise self.error(p, "expected a list of 2 numbers [x, y]")
+        out = []
+        for i, v in enumerate(value):
+            x = self.raw_number(v, f"{p}[{i}]")
+            if not math.isfinite(x):
+                raise self.error(f"{p}[{i}]", f"must be finite, got {x}")
+            out.append(x * self._factor(kind))
+        return (out[0], out[1])
+
+    def string(self, table: Mapping[str, Any], key: str, path: str, choices: Optional[Sequence[str]] = None,
+               default: Optional[str] = None) -> str:
+        p = f"{path}.{key}"
+        if key not in table:
+            if default is None:
+                raise self.error(p, "missing field")
+            return default
+        value = table[key]
+        if not isinstance(value, str) or not value:
+            raise self.error(p, "expected a non-empty string")
+        if choices is not None and value not in choices:
+            raise self.error(p, f"'{value}' is not one of {', '.join(choices)}")
+        return value
+
+    def strings(self, table: Mapping[str, Any], key: str, path: str, default=None) -> List[str]:
+        p = f"{path}.{key}"
+        if key not in table:
+            if default is None:
+                raise self.error(p, "missing field")
+            return list(default)
+        value = table[key]
+        if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+            raise self.error(p, "expected a list of strings")
+        return list(value)
+
+
+# ---- the concept ------------------------------------------------------------------------------
+_TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
+              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study")
+_LAW_FIELDS = ("law", "stiffness", "exponent", "restitution", "onset_velocity_floor", "friction",
+               "transition_velocity")
+_LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
+
+
+def shipped_concepts() -> List[str]:
+    """Names of the concept files shipped inside the package."""
+    folder = resources.files(__package__)
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+@dataclass
+class Concept:
+    """A parsed, validated concept file. Use :meth:`resolve` for SI values of one model kind."""
+
+    name: str
+    source: str  # file path (or "exemplary (shipped)")
+    data: Dict[str, Any]
+    parameters: Dict[str, float]  # the file's defaults
+    overrides: Dict[str, float] = field(default_factory=dict)
+
+    # -- parameters ------------------------------------------------------------------
+    def with_overrides(self, overrides: Optional[Mapping[str, Any]] = None, **more: Any) -> "Concept":
+        """A copy with parameter overrides (unknown names and non-numbers are errors)."""
+        merged = dict(self.overrides)
+        for key, value in {**(overrides or {}), **more}.items():
+            merged[key] = _check_override(self.source, key, value, self.parameters)
+        c = Concept(self.name, self.source, self.data, self.parameters, merged)
+        c.validate()
+        return c
+
+    def effective_parameters(self, kind: str) -> Dict[str, float]:
+        if kind not in MODEL_KINDS:
+            raise ConceptError(self.source, "", f"unknown model kind '{kind}' (static, dynamic)")
+        values = dict(self.parameters)
+        section = self.data.get(kind, {}) or {}
+        for key, value in (section.get("parameters", {}) or {}).items():
+            values[key] = float(value)  # validated at load
+        values.update(self.overrides)
+        return values
+
+    def validate(self) -> None:
+        for kind in MODEL_KINDS:
+            self.resolve(kind)
+
+    # -- resolution ------------------------------------------------------------------
+    def resolve(self, kind: str = "static") -> Resolved:
+        d = self.data
+        src = self.source
+        params = self.effective_parameters(kind)
+        variables: Dict[str, float] = dict(params)
+        derived = d.get("derived", {}) or {}
+        rd = _Reader(src, {}, variables)
+        rd.table(derived, "derived", required=False)
+        for key, value in derived.items():
+            if not check_identifier(key):
+                raise rd.error(f"derived.{key}", "not a valid name")
+            if key in params:
+                raise rd.error(f"derived.{key}", "redefines a parameter")
+            variables[key] = rd.raw_number(value, f"derived.{key}")
+
+        units = _read_units(src, d.get("units"))
+        r = _Reader(src, units, variables)
+
+        bodies = _read_bodies(r, d.get("bodies"))
+        point_refs = {f"{b.name}/{p}" for b in bodies.values() for p in b.points}
+
+        def check_point(ref: str, path: str) -> None:
+            if ref not in point_refs:
+                raise r.error(path, f"unknown point '{ref}' (write 'body/point'; known: {', '.join(sorted(point_refs))})")
+
+        joints = _read_joints(r, d.get("joints"), bodies, check_point)
+        springs = _read_springs(r, d.get("springs", {}), joints)
+        actuators = _read_actuators(r, d.get("actuators", {}), check_point)
+        shapes = _read_shapes(r, d.get("shapes"), bodies)
+        contacts = _read_contacts(r, d.get("contact_law", {}), d.get("contacts"), shapes)
+        inequalities = _read_inequalities(r, d.get("inequalities", {}), contacts, check_point)
+        holds = _read_holds(r, d.get("holds", {}), joints, check_point) if kind == "dynamic" else {}
+        if kind == "static":
+            _read_holds(r, d.get("holds", {}), joints, check_point)  # validate only
+        start = _read_start(r, d.get("start"), (d.get(kind) or {}).get("start") if kind == "dynamic" else None,
+                            joints)
+        metrics = _read_metrics(r, d.get("metrics"), bodies, joints, contacts, actuators)
+        static = _read_static(r, d.get("static"), variables, units)
+        dynamic = _read_dynamic(r, d.get("dynamic"))
+        return Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
+                        contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+
+    # -- the study section (validated by orthograsp.study) ------------------------------
+    @property
+    def study(self) -> Dict[str, Any]:
+        return self.data.get("study", {}) or {}
+
+
+def _check_override(source: str, key: str, value: Any, known: Mapping[str, float]) -> float:
+    if key not in known:
+        raise ConceptError(source, f"parameters.{key}",
+                           f"unknown parameter '{key}' (known: {', '.join(sorted(known))})")
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise ConceptError(source, f"parameters.{key}", f"'{value}' is not a number") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConceptError(source, f"parameters.{key}", f"expected a number, got {type(value).__name__}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConceptError(source, f"parameters.{key}", f"must be finite, got {value}")
+    return value
+
+
+def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> Concept:
+    """Load a concept from a path, a shipped name (e.g. ``"exemplary"``) or a TOML string.
+
+    Raises :class:`ConceptError` for anything invalid (file, field path and reason)."""
+    text, where = _read_source(source)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConceptError(where, "", f"malformed TOML: {exc}") from None
+    r = _Reader(where, {}, {})
+    for key in data:
+        if key not in _TOP_LEVEL:
+            raise r.error(key, f"unknown section (allowed: {', '.join(_TOP_LEVEL)})")
+    head = r.table(data.get("concept"), "concept")
+    r.keys(head, "concept", ("name", "schema_version", "description"), ("name", "schema_version"))
+    name = r.string(head, "name", "concept")
+    if head["schema_version"] != 1:
+        raise r.error("concept.schema_version", f"unsupported version {head['schema_version']!r} (this is 1)")
+    params_table = r.table(data.get("parameters"), "parameters")
+    parameters: Dict[str, float] = {}
+    for key, value in params_table.items():
+        if not check_identifier(key):
+            raise r.error(f"parameters.{key}", "not a valid parameter name (a Python-style identifier)")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise r.error(f"parameters.{key}", "a parameter must be a number (expressions go to [derived])")
+        if not math.isfinite(float(value)):
+            raise r.error(f"parameters.{key}", f"must be finite, got {value}")
+        parameters[key] = float(value)
+    for kind in MODEL_KINDS:
+        section = data.get(kind) or {}
+        r.table(section, kind, required=False)
+        kp = r.table(section.get("parameters"), f"{kind}.parameters", required=False)
+        for key, value in kp.items():
+            if key not in parameters:
+                raise r.error(f"{kind}.parameters.{key}", f"unknown parameter '{key}' (declare it in [parameters])")
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
+                raise r.error(f"{kind}.parameters.{key}", "expected a finite number")
+    concept = Concept(name, where, data, parameters)
+    concept = concept.with_overrides(overrides or {})  # validates both model kinds
+    return concept
+
+
+def _read_source(source: Any) -> Tuple[str, str]:
+    if isinstance(source, Path) or (isinstance(source, str) and (source.endswith(".toml") or "/" in source)):
+        path = Path(source)
+        try:
+            return path.read_text(encoding="utf-8"), str(path)
+        except OSError as exc:
+            raise ConceptError(str(path), "", f"cannot read the file: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise ConceptError(str(path), "", "not a UTF-8 text file") from None
+    if isinstance(source, str) and "\n" not in source:
+        names = shipped_concepts()
+        if source in names:
+            text = resources.files(__package__).joinpath(source + ".toml").read_text(encoding="utf-8")
+            return text, f"{source}.toml (shipped)"
+        if Path(source).exists():
+            return Path(source).read_text(encoding="utf-8"), source
+        raise ConceptError(source, "", f"no such file, and not a shipped concept ({', '.join(names)})")
+    if isinstance(source, str):
+        return source, "<string>"
+    raise ConceptError(str(source), "", "expected a path, a shipped concept name or TOML text")
+
+
+# ---- section readers ---------------------------------------------------------------------------
+def _read_units(src: str, table: Any) -> Dict[str, float]:
+    r = _Reader(src, {}, {})
+    t = r.table(table, "units")
+    r.keys(t, "units", tuple(UNITS), tuple(UNITS))
+    out = {}
+    for kind, choices in UNITS.items():
+        unit = t[kind]
+        if not isinstance(unit, str) or unit not in choices:
+            raise r.error(f"units.{kind}", f"unit {unit!r} not supported (use one of: {', '.join(choices)})")
+        out[kind] = choices[unit]
+    out["_contact_stiffness_unit"] = t["contact_stiffness"]  # type: ignore[assignment]
+    return out
+
+
+def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
+    t = r.table(table, "bodies")
+    out: Dict[str, RBody] = {}
+    for name, bt in t.items():
+        path = f"bodies.{name}"
+        bt = r.table(bt, path)
+        if not name.isidentifier():
+            raise r.error(path, "body names must be identifiers")
+        b = RBody(name)
+        if name == "ground":
+            r.keys(bt, path, ("points", "outline"))
+        else:
+            r.keys(bt, path, ("mass", "inertia", "length", "com", "points", "outline"), ("mass", "com"))
+            b.mass = r.number(bt, "mass", path, "mass", positive=True)
+            b.com = r.vec2(bt, "com", path, "length")
+            if "inertia" in bt:
+                b.inertia = r.number(bt, "inertia", path, "inertia", positive=True)
+            elif "length" in bt:
+                length = r.number(bt, "length", path, "length", positive=True)
+                b.inertia = b.mass * length**2 / 12.0
+            else:
+                raise r.error(f"{path}.inertia", "missing field (give inertia, or length for m*l^2/12)")
+        pts = r.table(bt.get("points", {}), f"{path}.points", required=False)
+        for pname, value in pts.items():
+            if not pname.isidentifier():
+                raise r.error(f"{path}.points.{pname}", "point names must be identifiers")
+            b.points[pname] = r.vec2_value(value, f"{path}.points.{pname}", "length")
+        outline = bt.get("outline", [])
+        if not isinstance(outline, list):
+            raise r.error(f"{path}.outline", "expected a list of [x, y] points")
+        b.outline = [r.vec2_value(v, f"{path}.outline[{i}]", "length") for i, v in enumerate(outline)]
+        out[name] = b
+    if "ground" not in out:
+        out["ground"] = RBody("ground")
+    if len(out) < 2:
+        raise r.error("bodies", "a concept needs at least one moving body")
+    return out
+
+
+def _read_joints(r, table, bodies, check_point) -> Dict[str, RJoint]:
+    t = r.table(table, "joints")
+    out = {}
+    for name, jt in t.items():
+        path = f"joints.{name}"
+        jt = r.table(jt, path)
+        kind = r.string(jt, "type", path, ("revolute", "prismatic"))
+        allowed = ["type", "a", "b", "sign", "zero", "lower", "upper", "stop_stiffness", "stop_damping"]
+        if kind == "prismatic":
+            allowed += ["axis", "angle"]
+        r.keys(jt, path, allowed, ("type", "a", "b"))
+        j = RJoint(name, kind, r.string(jt, "a", path), r.string(jt, "b", path))
+        check_point(j.a, f"{path}.a")
+        check_point(j.b, f"{path}.b")
+        if j.a.split("/")[0] == j.b.split("/")[0]:
+            raise r.error(path, f"joins body '{j.a.split('/')[0]}' to itself")
+        coord = "angle" if kind == "revolute" else "length"
+        j.sign = r.number(jt, "sign", path, DIMENSIONLESS, default=1.0)
+        if j.sign not in (1.0, -1.0):
+            raise r.error(f"{path}.sign", f"must be 1 or -1, got {j.sign}")
+        j.zero = r.number(jt, "zero", path, coord, default=0.0)
+        j.lower = r.number(jt, "lower", path, coord, default=-math.inf, finite=False)
+        j.upper = r.number(jt, "upper", path, coord, default=math.inf, finite=False)
+        if not j.lower < j.upper:
+            raise r.error(f"{path}.lower", f"lower limit {jt.get('lower')} is not below upper limit {jt.get('upper')}")
+        stiff_kind = "torsional_stiffness" if kind == "revolute" else "linear_stiffness"
+        damp_kind = "torsional_damping" if kind == "revolute" else "linear_damping"
+        j.stop_stiffness = r.number(jt, "stop_stiffness", path, stiff_kind, default=0.0, nonnegative=True)
+        j.stop_damping = r.number(jt, "stop_damping", path, damp_kind, default=0.0, nonnegative=True)
+        if kind == "prismatic":
+            ax = r.vec2(jt, "axis", path, DIMENSIONLESS, default=(1.0, 0.0))
+            norm = math.hypot(*ax)
+            if norm == 0:
+                raise r.error(f"{path}.axis", "must not be zero")
+            j.axis = (ax[0] / norm, ax[1] / norm)
+            j.angle = r.number(jt, "angle", path, "angle", default=0.0)
+        out[name] = j
+    return out
+
+
+def _read_springs(r, table, joints) -> Dict[str, RSpring]:
+    t = r.table(table, "springs", required=False)
+    out = {}
+    for name, st in t.items():
+        path = f"springs.{name}"
+        st = r.table(st, path)
+        r.keys(st, path, ("joint", "stiffness", "rest", "damping"), ("joint", "stiffness"))
+        joint = r.string(st, "joint", path)
+        if joint not in joints:
+            raise r.error(f"{path}.joint", f"unknown joint '{joint}'")
+        rev = joints[joint].type == "revolute"
+        k = r.number(st, "stiffness", path, "torsional_stiffness" if rev else "linear_stiffness", nonnegative=True)
+        rest = r.number(st, "rest", path, "angle" if rev else "length", default=0.0)
+        c = r.number(st, "damping", path, "torsional_damping" if rev else "linear_damping", default=0.0,
+                     nonnegative=True)
+        out[name] = RSpring(name, joint, k, rest, c)
+    return out
+
+
+def _read_actuators(r, table, check_point) -> Dict[str, RActuator]:
+    t = r.table(table, "actuators", required=False)
+    out = {}
+    for name, at in t.items():
+        path = f"actuators.{name}"
+        at = r.table(at, path)
+        r.keys(at, path, ("a", "b", "bore", "area", "pressure", "dynamic_profile", "ramp_start", "ramp_end"),
+               ("a", "b", "pressure"))
+        a, b = r.string(at, "a", path), r.string(at, "b", path)
+        check_point(a, f"{path}.a")
+        check_point(b, f"{path}.b")
+        if ("bore" in at) == ("area" in at):
+            raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
+        if "bore" in at:
+            bore = r.number(at, "bore", path, "length", positive=True)
+            area = math.pi * bore**2 / 4.0
+        else:
+            area = r.number(at, "area", path, DIMENSIONLESS, positive=True) * r.units["length"] ** 2
+        pressure = r.number(at, "pressure", path, "pressure", nonnegative=True)
+        profile = r.string(at, "dynamic_profile", path, ("constant", "linear", "smooth"), default="constant")
+        t0 = r.number(at, "ramp_start", path, "time", default=0.0)
+        t1 = r.number(at, "ramp_end", path, "time", default=0.0)
+        if profile != "constant" and not t1 > t0:
+            raise r.error(f"{path}.ramp_end", f"must be after ramp_start for a '{profile}' profile")
+        out[name] = RActuator(name, a, b, area, pressure, profile, t0, t1)
+    return out
+
+
+def _read_shapes(r, table, bodies) -> Dict[str, RShape]:
+    t = r.table(table, "shapes")
+    out = {}
+    for name, st in t.items():
+        path = f"shapes.{name}"
+        st = r.table(st, path)
+        kind = r.string(st, "type", path, ("circle", "segment"))
+        body = r.string(st, "body", path)
+        if body not in bodies:
+            raise r.error(f"{path}.body", f"unknown body '{body}'")
+        if kind == "circle":
+            r.keys(st, path, ("type", "body", "centre", "radius"), ("type", "body", "centre", "radius"))
+            out[name] = RShape(name, kind, body, r.vec2(st, "centre", path, "length"),
+                               radius=r.number(st, "radius", path, "length", positive=True))
+        else:
+            r.keys(st, path, ("type", "body", "a", "b"), ("type", "body", "a", "b"))
+            a, b = r.vec2(st, "a", path, "length"), r.vec2(st, "b", path, "length")
+            if a == b:
+                raise r.error(f"{path}.b", "segment of zero length")
+            out[name] = RShape(name, kind, body, a, b)
+    return out
+
+
+def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
+    base = r.table(law_table, "contact_law", required=False)
+    r.keys(base, "contact_law", _LAW_FIELDS)
+    t = r.table(table, "contacts")
+    out = {}
+    for name, ct in t.items():
+        path = f"contacts.{name}"
+        ct = r.table(ct, path)
+        r.keys(ct, path, ("circle", "segment", "group") + _LAW_FIELDS, ("circle", "segment", "group"))
+        circle, segment = r.string(ct, "circle", path), r.string(ct, "segment", path)
+        for key, want in (("circle", circle), ("segment", segment)):
+            if want not in shapes:
+                raise r.error(f"{path}.{key}", f"unknown shape '{want}'")
+            if shapes[want].type != key:
+                raise r.error(f"{path}.{key}", f"shape '{want}' is a {shapes[want].type}, not a {key}")
+        if shapes[circle].body == shapes[segment].body:
+            raise r.error(path, "circle and segment are on the same body")
+        group = r.string(ct, "group", path, ("finger", "support"))
+        merged = {**base, **ct}
+        where = lambda key: path if key in ct else "contact_law"  # noqa: E731
+        law = r.string(merged, "law", where("law"), _LAWS, default="hertz")
+        n = r.number(merged, "exponent", where("exponent"), DIMENSIONLESS, default=1.5, positive=True)
+        k_raw = r.number(merged, "stiffness", where("stiffness"), DIMENSIONLESS, positive=True)
+        k_unit = r.units["_contact_stiffness_unit"]
+        k = k_raw * (1000.0**n if k_unit == "N/mm^n" else 1.0)
+        cr = r.number(merged, "restitution", where("restitution"), DIMENSIONLESS, default=1.0)
+        if not 0.0 < cr <= 1.0:
+            raise r.error(f"{where('restitution')}.restitution", f"must be in (0, 1], got {cr}")
+        floor = r.number(merged, "onset_velocity_floor", where("onset_velocity_floor"), "velocity", default=0.01,
+                         positive=True)
+        mu = r.number(merged, "friction", where("friction"), DIMENSIONLESS, default=0.0, nonnegative=True)
+        vt = r.number(merged, "transition_velocity", where("transition_velocity"), "velocity", default=0.01,
+                      positive=True)
+        out[name] = RContact(name, circle, segment, group, law, k, n, cr, floor, mu, vt)
+    if not out:
+        raise r.error("contacts", "a concept needs at least one contact")
+    return out
+
+
+def _read_inequalities(r, table, contacts, check_point) -> Dict[str, RInequality]:
+    t = r.table(table, "inequalities", required=False)
+    out = {}
+    for name, it in t.items():
+        path = f"inequalities.{name}"
+        it = r.table(it, path)
+        kind = r.string(it, "type", path, ("point_line_distance", "turn_sine", "contact_gap"))
+        if kind == "contact_gap":
+            r.keys(it, path, ("type", "contact", "lower", "upper"), ("type", "contact"))
+            q = RInequality(name, kind, contact=r.string(it, "contact", path))
+            if q.contact not in contacts:
+                raise r.error(f"{path}.contact", f"unknown contact '{q.contact}'")
+            unit = "length"
+        else:
+            r.keys(it, path, ("type", "p1", "p2", "p3", "lower", "upper"), ("type", "p1", "p2", "p3"))
+            q = RInequality(name, kind, r.string(it, "p1", path), r.string(it, "p2", path), r.string(it, "p3", path))
+            for key in ("p1", "p2", "p3"):
+                check_point(getattr(q, key), f"{path}.{key}")
+            unit = "length" if kind == "point_line_distance" else DIMENSIONLESS
+        q.lower = r.number(it, "lower", path, unit, default=-math.inf, finite=False)
+        q.upper = r.number(it, "upper", path, unit, default=math.inf, finite=False)
+        if not q.lower < q.upper:
+            raise r.error(f"{path}.lower", "lower bound is not below the upper bound")
+        if not (math.isfinite(q.lower) or math.isfinite(q.upper)):
+            raise r.error(path, "needs a finite lower or upper bound")
+        out[name] = q
+    return out
+
+
+def _read_holds(r, table, joints, check_point) -> Dict[str, RHold]:
+    t = r.table(table, "holds", required=False)
+    out = {}
+    for name, ht in t.items():
+        path = f"holds.{name}"
+        ht = r.table(ht, path)
+        kind = r.string(ht, "type", path, ("body", "joint"))
+        h = RHold(name, kind)
+        if kind == "body":
+            r.keys(ht, path, ("type", "point", "target", "angle", "stiffness", "damping", "angular_stiffness",
+                              "angular_damping", "release_time"),
+                   ("type", "point", "target", "stiffness", "release_time"))
+            h.point = r.string(ht, "point", path)
+            check_point(h.point, f"{path}.point")
+            h.target = r.vec2(ht, "target", path, "length")
+            h.angle = r.number(ht, "angle", path, "angle", default=0.0)
+            h.stiffness = r.number(ht, "stiffness", path, "linear_stiffness", nonnegative=True)
+            h.damping = r.number(ht, "damping", path, "linear_damping", default=0.0, nonnegative=True)
+            h.angular_stiffness = r.number(ht, "angular_stiffness", path, "torsional_stiffness", default=0.0,
+                                           nonnegative=True)
+            h.angular_damping = r.number(ht, "angular_damping", path, "torsional_damping", default=0.0,
+                                         nonnegative=True)
+        else:
+            r.keys(ht, path, ("type", "joint", "target", "stiffness", "damping", "release_time"),
+                   ("type", "joint", "target", "stiffness", "release_time"))
+            h.joint = r.string(ht, "joint", path)
+            if h.joint not in joints:
+                raise r.error(f"{path}.joint", f"unknown joint '{h.joint}'")
+            rev = joints[h.joint].type == "revolute"
+            h.target_value = r.number(ht, "target", path, "angle" if rev else "length")
+            h.stiffness = r.number(ht, "stiffness", path, "torsional_stiffness" if rev else "linear_stiffness",
+                                   positive=True)
+            h.damping = r.number(ht, "damping", path, "torsional_damping" if rev else "linear_damping", default=0.0,
+                                 nonnegative=True)
+        h.release_time = r.number(ht, "release_time", path, "time", nonnegative=True)
+        out[name] = h
+    return out
+
+
+def _read_start(r, table, dyn_table, joints) -> RStart:
+    t = r.table(table, "start")
+    r.keys(t, "start", ("joints", "guess", "object"), ("joints", "object"))
+    js: Dict[str, float] = {}
+    guess: Dict[str, float] = {}
+
+    def read_joint_values(tab, path, dest):
+        tab = r.table(tab, path)
+        for jn, value in tab.items():
+            if jn not in joints:
+                raise r.error(f"{path}.{jn}", f"unknown joint '{jn}'")
+            kind = "angle" if joints[jn].type == "revolute" else "length"
+            dest[jn] = r.number(tab, jn, path, kind)
+
+    read_joint_values(t["joints"], "start.joints", js)
+    if "guess" in t:
+        read_joint_values(t["guess"], "start.guess", guess)
+    obj = r.vec2(t, "object", "start", "length")
+    if dyn_table is not None:
+        dt = r.table(dyn_table, "dynamic.start")
+        r.keys(dt, "dynamic.start", ("joints", "object"))
+        if "joints" in dt:
+            read_joint_values(dt["joints"], "dynamic.start.joints", js)
+        if "object" in dt:
+            obj = r.vec2(dt, "object", "dynamic.start", "length")
+    for jn in js:
+        if jn in guess:
+            raise r.error(f"start.guess.{jn}", "joint is already prescribed in start.joints")
+    for jn, j in joints.items():
+        if jn in js and not j.lower <= js[jn] <= j.upper:
+            raise r.error(f"start.joints.{jn}", "start value outside the joint's limits")
+    return RStart(js, guess, obj)
+
+
+def _read_metrics(r, table, bodies, joints, contacts, actuators) -> RMetrics:
+    t = r.table(table, "metrics")
+    fields = ("object", "mcp_joint", "pip_joint", "pip_contacts", "actuator", "cylinder_joint",
+              "pull_friction_coefficient")
+    r.keys(t, "metrics", fields, fields)
+    m = RMetrics(r.string(t, "object", "metrics"), r.string(t, "mcp_joint", "metrics"),
+                 r.string(t, "pip_joint", "metrics"), r.strings(t, "pip_contacts", "metrics"),
+                 r.string(t, "actuator", "metrics"), r.string(t, "cylinder_joint", "metrics"),
+                 r.number(t, "pull_friction_coefficient", "metrics", DIMENSIONLESS, nonnegative=True))
+    if m.object not in bodies or m.object == "ground":
+        raise r.error("metrics.object", f"unknown body '{m.object}'")
+    for key in ("mcp_joint", "pip_joint", "cylinder_joint"):
+        if getattr(m, key) not in joints:
+            raise r.error(f"metrics.{key}", f"unknown joint '{getattr(m, key)}'")
+    for c in m.pip_contacts:
+        if c not in contacts:
+            raise r.error("metrics.pip_contacts", f"unknown contact '{c}'")
+    if m.actuator not in actuators:
+        raise r.error("metrics.actuator", f"unknown actuator '{m.actuator}'")
+    return m
+
+
+def _grid(r, spec, path) -> List[float]:
+    if not (isinstance(spec, list) and len(spec) == 3):
+        raise r.error(path, "expected [start, stop, step]")
+    a, b, s = (r.raw_number(v, f"{path}[{i}]") for i, v in enumerate(spec))
+    if s == 0 or (b - a) / s < 0 or not all(map(math.isfinite, (a, b, s))):
+        raise r.error(path, "step must be non-zero and point from start to stop")
+    n = int(math.floor((b - a) / s + 1e-9)) + 1
+    if n > 10000:
+        raise r.error(path, "more than 10000 grid values")
+    return [a + i * s for i in range(n)]
+
+
+def _read_static(r, table, variables, units) -> RStatic:
+    t = r.table(table, "static")
+    r.keys(t, "static", ("backend", "continuation", "fixed", "tolerance", "kkt_tolerance", "constraint_tolerance",
+                         "parameters", "multistart", "validity"), ("multistart", "validity"))
+    backend = r.string(t, "backend", "static", ("ipopt", "slsqp"), default="ipopt")
+    cont = t.get("continuation", [])
+    if not isinstance(cont, list):
+        raise r.error("static.continuation", "expected a list of contact stiffnesses")
+    stages = [r.raw_number(v, f"static.continuation[{i}]") for i, v in enumerate(cont)]
+    if any(not (math.isfinite(s) and s > 0) for s in stages):
+        raise r.error("static.continuation", "stages must be finite and > 0")
+    if any(b <= a for a, b in zip(stages, stages[1:])):
+        raise r.error("static.continuation", "stages must increase")
+    fixed = r.strings(t, "fixed", "static", default=[])
+    # solver tolerances: absent = the solver's default (None)
+    tol = r.number(t, "tolerance", "static", DIMENSIONLESS, positive=True) if "tolerance" in t else None
+    kkt = r.number(t, "kkt_tolerance", "static", DIMENSIONLESS, positive=True) if "kkt_tolerance" in t else None
+    ctol = (r.number(t, "constraint_tolerance", "static", DIMENSIONLESS, positive=True)
+            if "constraint_tolerance" in t else None)
+    ms = r.table(t["multistart"], "static.multistart")
+    r.keys(ms, "static.multistart", ("x", "y", "keep"), ("x", "y"))
+    xs, ys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
+    keep = r.strings(ms, "keep", "static.multistart", default=[])
+    starts = []
+    for y in ys:
+        for x in xs:
+            ok = True
+            for i, rule in enumerate(keep):
+                try:
+                    ok = ok and bool(evaluate(rule, {**variables, "x": x, "y": y}))
+                except ExpressionError as exc:
+                    raise r.error(f"static.multistart.keep[{i}]", str(exc)) from None
+            if ok:
+                starts.append((x * units["length"], y * units["length"]))
+    if not starts:
+        raise r.error("static.multistart", "the grid and keep rules leave no start")
+    va = r.table(t["validity"], "static.validity")
+    r.keys(va, "static.validity", ("min_contact_force", "max_net_force_ratio", "closure_tolerance"))
+    return RStatic(backend, stages, fixed, tol, kkt, ctol, starts,
+                   r.number(va, "min_contact_force", "static.validity", "force", default=0.5, nonnegative=True),
+                   r.number(va, "max_net_force_ratio", "static.validity", DIMENSIONLESS, default=0.01, positive=True),
+                   r.number(va, "closure_tolerance", "static.validity", "length", default=1e-6, positive=True))
+
+
+def _read_dynamic(r, table) -> RDynamic:
+    t = r.table(table, "dynamic")
+    r.keys(t, "dynamic", ("t_end", "settle_kinetic_energy", "settle_speed", "settle_window", "rtol", "atol",
+                          "parameters", "start"))
+    return RDynamic(r.number(t, "t_end", "dynamic", "time", default=5.0, positive=True),
+                    r.number(t, "settle_kinetic_energy", "dynamic", "energy", default=1e-9, positive=True),
+                    r.number(t, "settle_speed", "dynamic", "velocity", default=1e-4, positive=True),
+                    r.number(t, "settle_window", "dynamic", "time", default=0.05, positive=True),
+                    r.number(t, "rtol", "dynamic", DIMENSIONLESS, default=1e-6, positive=True),
+                    r.number(t, "atol", "dynamic", DIMENSIONLESS, default=1e-9, positive=True))
