@@ -43,7 +43,7 @@ void bind_dynamic(py::module_& m) {
       .def_readwrite("initial_step", &DynamicOptions::initial_step, "s, 0 = IDA's estimate")
       .def_readwrite("max_steps", &DynamicOptions::max_steps, "step budget of a run")
       .def_readwrite("max_events", &DynamicOptions::max_events, "root-event budget of a run")
-      .def_readwrite("max_retries", &DynamicOptions::max_retries, "re-initialisations after an IDA failure")
+      .def_readwrite("max_retries", &DynamicOptions::max_retries, "re-initialisations after IDA failures, over the run")
       .def_readwrite("linear_solver", &DynamicOptions::linear_solver, "'dense' or 'klu'")
       .def_readwrite("start_time", &DynamicOptions::start_time, "s")
       .def_readwrite("t_end", &DynamicOptions::t_end, "s, time limit of solve()")

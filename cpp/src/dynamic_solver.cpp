@@ -440,7 +440,8 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
       const bool can_retry = static_cast<int>(retries_used) < opt.max_retries && state.callback_error.empty();
       if (can_retry) {
         // Round-off in the multipliers grows like 1/h: a corrector failure at a tiny
-        // step is usually an algebraic tolerance below that noise, so loosen it.
+        // step is usually an algebraic tolerance below that noise, so loosen it (for the
+        // rest of the run: the reported multipliers are recomputed from the final state).
         retries_used += 1;
         state.ida_message.clear();
         atol.map().segment(2 * n, 2 * m).setConstant(opt.atol_algebraic * std::pow(100.0, retries_used));
@@ -610,6 +611,14 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
   result.q = y.segment(0, n);
   result.v = y.segment(n, n);
   result.lambda = y.segment(2 * n, m);
+  // The reported multipliers are those of the final (q, v) itself (Eq 12 solved for
+  // lambda), not IDA's algebraic iterate, whose tolerance is loose (atol_algebraic).
+  if (result.success) {
+    try {
+      result.lambda = consistent_state(model, t, result.q, result.v, state.onset, false).lambda;
+    } catch (const std::exception&) {
+    }
+  }
   result.contacts = contact_reports(model, t, result.q, result.v, state.onset);
   result.reactions = joint_reactions(model, result.q, result.lambda);
   record(t, result.q, result.v);

@@ -61,7 +61,7 @@ struct DynamicOptions {
   double initial_step = 0.0;          // s, 0 = IDA's estimate (after every restart)
   long max_steps = 500000;            // total over the run; reaching it ends with "failed"
   int max_events = 20000;             // root events over the run (guards chattering)
-  int max_retries = 2;                // re-initialisations after an IDA failure
+  int max_retries = 2;                // re-initialisations after IDA failures, over the run
   std::string linear_solver = "dense";  // "dense" or "klu" (sparse, SUNLinSol_KLU)
 
   // ---- run --------------------------------------------------------------------------
