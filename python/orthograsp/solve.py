@@ -208,7 +208,8 @@ def dynamic_options(built: Built) -> Any:
     d = built.rc.dynamic
     return _options("DynamicOptions", {
         "t_end": d.t_end, "settle_kinetic_energy": d.settle_kinetic_energy, "settle_speed": d.settle_speed,
-        "settle_window": d.settle_window, "rtol": d.rtol, "atol_q": d.atol,
+        "settle_window": d.settle_window, "rtol": d.rtol, "atol_q": d.atol, "linear_solver": d.linear_solver,
+        "atol_algebraic": d.atol_algebraic, "max_retries": d.max_retries,
     })
 
 

@@ -211,6 +211,9 @@ class RDynamic:
     settle_window: float
     rtol: float
     atol: float
+    linear_solver: str  # "klu" (sparse) or "dense"
+    atol_algebraic: float  # absolute tolerance of the multipliers (SI: N, N m)
+    max_retries: int  # re-initialisations after integrator failures
 
 
 @dataclass
@@ -914,10 +917,13 @@ def _read_static(r, table, variables, units) -> RStatic:
 def _read_dynamic(r, table) -> RDynamic:
     t = r.table(table, "dynamic")
     r.keys(t, "dynamic", ("t_end", "settle_kinetic_energy", "settle_speed", "settle_window", "rtol", "atol",
-                          "parameters", "start"))
+                          "linear_solver", "atol_algebraic", "max_retries", "parameters", "start"))
     return RDynamic(r.number(t, "t_end", "dynamic", "time", default=5.0, positive=True),
                     r.number(t, "settle_kinetic_energy", "dynamic", "energy", default=1e-9, positive=True),
                     r.number(t, "settle_speed", "dynamic", "velocity", default=1e-4, positive=True),
                     r.number(t, "settle_window", "dynamic", "time", default=0.05, positive=True),
                     r.number(t, "rtol", "dynamic", DIMENSIONLESS, default=1e-6, positive=True),
-                    r.number(t, "atol", "dynamic", DIMENSIONLESS, default=1e-9, positive=True))
+                    r.number(t, "atol", "dynamic", DIMENSIONLESS, default=1e-9, positive=True),
+                    r.string(t, "linear_solver", "dynamic", choices=("klu", "dense"), default="klu"),
+                    r.number(t, "atol_algebraic", "dynamic", DIMENSIONLESS, default=1e-4, positive=True),
+                    int(r.number(t, "max_retries", "dynamic", DIMENSIONLESS, default=2, nonnegative=True)))
