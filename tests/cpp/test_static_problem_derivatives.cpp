@@ -1,0 +1,141 @@
+// The scaled static problem's derivatives (what Ipopt and SLSQP see) against central
+// finite differences of its own values, on a four-bar with a spring, an actuator, a
+// contact in the interior and near the end of its segment, and inequalities of every kind.
+//
+// Tolerance: |analytic - FD| <= 1e-6 * (1 + max|analytic|), FD step 1e-6 in the scaled
+// variables, Richardson-extrapolated (O(h^4)).
+#include "check.hpp"
+#include "models.hpp"
+#include "orthograsp/assembly.hpp"
+#include "orthograsp/static_problem.hpp"
+
+using namespace orthograsp;
+using fixtures::pt;
+
+namespace {
+
+ModelSpec loaded_four_bar() {
+  ModelSpec s = fixtures::four_bar();
+  s.bodies.push_back({"disk", 0.05, 1e-5, {0.0, 0.0}});
+  s.points.push_back(pt("disk", "c", 0.0, 0.0));
+  s.points.push_back(pt("ground", "P", -0.03, 0.04));
+  ForceSpec spring;
+  spring.name = "spring";
+  spring.type = ForceType::JointSpringDamper;
+  spring.joint = "D";
+  spring.stiffness = 0.5;
+  spring.rest = 1.3;
+  s.forces.push_back(spring);
+  ForceSpec cyl;
+  cyl.name = "cylinder";
+  cyl.type = ForceType::PointActuator;
+  cyl.a = {"ground", "P"};
+  cyl.b = {"coupler", "tip"};
+  cyl.area = 1e-5;
+  cyl.pressure.value = 2e5;
+  s.forces.push_back(cyl);
+  s.shapes = {{"disk_shape", "disk", ShapeType::Circle, {0, 0}, {0, 0}, 0.01},
+              {"coupler_seg", "coupler", ShapeType::Segment, {0.0, -0.002}, {0.07, -0.002}, 0.0}};
+  ContactSpec c;
+  c.name = "c";
+  c.circle = "disk_shape";
+  c.segment = "coupler_seg";
+  c.law.stiffness = 1e7;
+  s.contacts = {c};
+  s.joints[0].lower = -3.0;
+  s.joints[0].upper = 3.0;
+  InequalitySpec d;
+  d.name = "clearance";
+  d.type = InequalityType::PointLineDistance;
+  d.p1 = {"ground", "O"};
+  d.p2 = {"ground", "D"};
+  d.p3 = {"coupler", "tip"};
+  d.lower = 0.0;
+  InequalitySpec t;
+  t.name = "branch";
+  t.type = InequalityType::TurnSine;
+  t.p1 = {"crank", "base"};
+  t.p2 = {"coupler", "base"};
+  t.p3 = {"rocker", "base"};
+  t.upper = 1.0;
+  InequalitySpec g;
+  g.name = "gap";
+  g.type = InequalityType::ContactGap;
+  g.contact = "c";
+  g.lower = -1e-3;
+  s.inequalities = {d, t, g};
+  return s;
+}
+
+template <class Fn>
+MatrixXd fd(const Fn& fn, const VectorXd& x) {
+  const VectorXd f0 = fn(x);
+  MatrixXd J(f0.size(), x.size());
+  auto central = [&](int i, double h) {
+    VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    return VectorXd((fn(xp) - fn(xm)) / (2 * h));
+  };
+  for (int i = 0; i < x.size(); ++i) J.col(i) = (4.0 * central(i, 0.5e-6) - central(i, 1e-6)) / 3.0;
+  return J;
+}
+
+double rel(const MatrixXd& a, const MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff() / (1.0 + a.cwiseAbs().maxCoeff()); }
+
+}  // namespace
+
+TEST_CASE(scaled_problem_derivatives_match_finite_differences) {
+  const Model m(loaded_four_bar());
+  VectorXd guess = VectorXd::Zero(m.num_coordinates());
+  guess << 0.01, 0.005, 0.5, 0.045, 0.03, 0.2, 0.06, 0.025, 1.5, 0.0, 0.0, 0.0;
+  const VectorXd q_closed = assemble(m, guess, {Prescription::joint(0, 0.5)}).q;
+  for (double along : {0.4, 0.002, 0.998}) {
+    VectorXd q = q_closed;
+    // Place the disk 0.2 mm into the coupler's segment at `along` (interior and both ends).
+    const Shape& seg = m.shapes()[1];
+    const Eigen::Vector2d a = body_point_position(m, q, seg.body, seg.a + m.bodies()[seg.body].com);
+    const Eigen::Vector2d b = body_point_position(m, q, seg.body, seg.b + m.bodies()[seg.body].com);
+    const Eigen::Vector2d u = (b - a).normalized(), n(u.y(), -u.x());  // below the coupler
+    const Eigen::Vector2d c = a + along * (b - a) + (0.01 - 2e-4) * n;
+    const int cd = m.bodies()[m.body_index("disk")].coordinate;
+    q[cd] = c.x();
+    q[cd + 1] = c.y();
+    CHECK(contact_reports(m, kInf, q, VectorXd::Zero(q.size()), VectorXd())[0].active());
+
+    const StaticProblem p(m, q, {cd + 2}, 1e-3, 0.01);
+    CHECK(p.num_variables() == m.num_coordinates() - 1);
+    // A point off the start, off the constraint manifold.
+    VectorXd x = p.variables(q) + VectorXd::LinSpaced(p.num_variables(), -0.05, 0.05);
+    const std::string where = " at along = " + std::to_string(along);
+    const double eg = rel(p.objective_gradient(x).transpose(),
+                          fd([&](const VectorXd& y) { return VectorXd::Constant(1, p.objective(y)); }, x));
+    check::report(eg <= 1e-6, __FILE__, __LINE__, "objective gradient" + where + ": " + std::to_string(eg));
+    const double ej = rel(p.equality_jacobian(x), fd([&](const VectorXd& y) { return p.equalities(y); }, x));
+    check::report(ej <= 1e-6, __FILE__, __LINE__, "equality Jacobian" + where + ": " + std::to_string(ej));
+    const double ei = rel(p.inequality_jacobian(x), fd([&](const VectorXd& y) { return p.inequalities(y); }, x));
+    check::report(ei <= 1e-6, __FILE__, __LINE__, "inequality Jacobian" + where + ": " + std::to_string(ei));
+    // Hessian of the Lagrangian sigma f + lambda.g + mu.h against FD of its gradient.
+    const double sigma = 0.7;
+    const VectorXd lambda = VectorXd::LinSpaced(p.num_equalities(), -1.0, 1.5);
+    const VectorXd mu = VectorXd::LinSpaced(p.num_inequalities(), 0.5, -0.8);
+    auto lagrangian_gradient = [&](const VectorXd& y) -> VectorXd {
+      return sigma * p.objective_gradient(y) + p.equality_jacobian(y).transpose() * lambda +
+             p.inequality_jacobian(y).transpose() * mu;
+    };
+    const MatrixXd H = p.lagrangian_hessian(x, sigma, lambda, mu);
+    const double eh = rel(H, fd(lagrangian_gradient, x));
+    check::report(eh <= 1e-6, __FILE__, __LINE__, "Lagrangian Hessian" + where + ": " + std::to_string(eh));
+    CHECK(rel(H, H.transpose()) <= 1e-12);
+    // The declared sparsity covers every nonzero of the Hessian's lower triangle.
+    MatrixXd pattern = MatrixXd::Zero(H.rows(), H.cols());
+    for (const auto& [i, j] : p.hessian_structure()) pattern(i, j) = pattern(j, i) = 1.0;
+    double uncovered = 0.0;
+    for (int i = 0; i < H.rows(); ++i)
+      for (int j = 0; j < H.cols(); ++j)
+        if (pattern(i, j) == 0.0) uncovered = std::max(uncovered, std::abs(H(i, j)));
+    CHECK(uncovered == 0.0);
+  }
+}
+
+TEST_MAIN()
