@@ -6,8 +6,9 @@
 * a small four-bar (9 coordinates) single solve, to show the per-call floor.
 
 Run:  ORTHOGRASP_CORE_PATH=build/static/bindings PYTHONPATH=python python3 benchmarks/static.py
-Set OPENBLAS_NUM_THREADS=1: MUMPS calls BLAS, and threaded OpenBLAS on a busy 2-core
-machine only adds contention for these tiny factorizations.
+Ipopt's linear solver defaults to our dense Bunch-Kaufman LDL^T ("dense"); "mumps" rows
+show what Debian's MUMPS costs on the same problems. OPENBLAS_NUM_THREADS=1 made little
+difference here (about 5%, within the noise of a shared machine).
 """
 import os
 import sys
@@ -21,7 +22,9 @@ import orthograsp as og  # noqa: E402
 
 REPEATS = int(os.environ.get("REPEATS", "3"))
 
-VARIANTS = [("ipopt", "exact"), ("ipopt", "lbfgs"), ("slsqp", "exact")]
+# (backend, hessian, Ipopt linear solver)
+VARIANTS = [("ipopt", "exact", "dense"), ("ipopt", "exact", "mumps"), ("ipopt", "lbfgs", "dense"),
+            ("slsqp", "exact", "dense")]
 
 
 def best_of(fn, repeats=REPEATS):
@@ -56,19 +59,34 @@ def hand_case():
     print(f"hand case: {m.num_coordinates} coordinates, {m.num_constraints} equalities, "
           f"{len(m.inequality_names)} inequalities, {len(m.contact_names)} contacts, {len(starts)} starts, "
           f"stages {list(opts.stiffness_stages)} + model")
-    for backend, hessian in VARIANTS:
-        opts.backend, opts.hessian = backend, hessian
+    for backend, hessian, linear_solver in VARIANTS:
+        opts.backend, opts.hessian, opts.linear_solver = backend, hessian, linear_solver
         solver = og.StaticSolver(m, opts)
         for k in (1, 6, 14, len(starts)):
             wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts[:k]))
-            line(f"{backend}/{hessian} starts={k}", wall, r)
-    opts.backend, opts.hessian = "ipopt", "exact"
+            line(f"{backend}/{hessian}/{linear_solver} starts={k}", wall, r)
+    opts.backend, opts.hessian, opts.linear_solver = "ipopt", "exact", "dense"
+    # Continuation settings, all starts: warm-started stages and a loose intermediate
+    # tolerance (defaults) against cold, tight stages; a shorter stage schedule.
+    for label, warm, stage_tol, stages in (("cold, tight stages", False, 0.0, None),
+                                           ("warm, stage_tolerance 1e-6", True, 1e-6, None),
+                                           ("warm, stages 1e5,1e7", True, 1e-6, [1e5, 1e7])):
+        o = solve.static_options(built)
+        o.warm_start, o.stage_tolerance = warm, stage_tol
+        if stages is not None:
+            o.stiffness_stages = stages
+        solver = og.StaticSolver(m, o)
+        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+        line(f"ipopt {label}", wall, r)
     for threads in (1, 2):
         opts.threads = threads
         solver = og.StaticSolver(m, opts)
         wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
-        line(f"ipopt/exact threads={threads}", wall, r)
+        line(f"ipopt/exact/dense threads={threads}", wall, r)
     opts.threads = 1
+    case = solve.solve_static(built)
+    print(f"solve.solve_static (the study's call): {case.solve_time_s * 1e3:.1f} ms "
+          f"status={case.status} F_hold={getattr(case.metrics, 'F_hold_N', float('nan')):.4f} N")
     opts.stiffness_stages = []
     solver = og.StaticSolver(m, opts)
     wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
@@ -84,12 +102,12 @@ def four_bar_case():
     model = og.Model(s)
     q0 = four_bar_guess(model, 0.8)
     print("four-bar: 9 coordinates, 8 equalities, single solve")
-    for backend, hessian in VARIANTS:
+    for backend, hessian, linear_solver in VARIANTS:
         o = og.StaticOptions()
-        o.backend, o.hessian = backend, hessian
+        o.backend, o.hessian, o.linear_solver = backend, hessian, linear_solver
         solver = og.StaticSolver(model, o)
         wall, r = best_of(lambda: solver.solve(q0), repeats=10)
-        line(f"{backend}/{hessian}", wall, r)
+        line(f"{backend}/{hessian}/{linear_solver}", wall, r)
 
 
 if __name__ == "__main__":

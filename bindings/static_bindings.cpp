@@ -26,6 +26,12 @@ StaticHessian parse_hessian(const std::string& name) {
   throw std::invalid_argument("unknown hessian '" + name + "' (exact, lbfgs)");
 }
 
+StaticLinearSolver parse_linear_solver(const std::string& name) {
+  if (name == "dense") return StaticLinearSolver::Dense;
+  if (name == "mumps") return StaticLinearSolver::Mumps;
+  throw std::invalid_argument("unknown linear solver '" + name + "' (dense, mumps)");
+}
+
 }  // namespace
 
 void bind_static(py::module_& m) {
@@ -38,6 +44,11 @@ void bind_static(py::module_& m) {
           "hessian", [](const StaticOptions& o) { return o.hessian == StaticHessian::Exact ? "exact" : "lbfgs"; },
           [](StaticOptions& o, const std::string& v) { o.hessian = parse_hessian(v); },
           "'exact' or 'lbfgs' (Ipopt only)")
+      .def_property(
+          "linear_solver",
+          [](const StaticOptions& o) { return o.linear_solver == StaticLinearSolver::Dense ? "dense" : "mumps"; },
+          [](StaticOptions& o, const std::string& v) { o.linear_solver = parse_linear_solver(v); },
+          "Ipopt's linear solver: 'dense' (Bunch-Kaufman LDL^T, thread-safe) or 'mumps' (serialised)")
       .def_readwrite("tolerance", &StaticOptions::tolerance, "backend tolerance on the scaled problem")
       .def_readwrite("max_iterations", &StaticOptions::max_iterations)
       .def_readwrite("max_wall_time", &StaticOptions::max_wall_time, "s per backend call")
@@ -47,6 +58,10 @@ void bind_static(py::module_& m) {
       .def_readwrite("length_scale", &StaticOptions::length_scale, "m")
       .def_readwrite("energy_scale", &StaticOptions::energy_scale, "J; <= 0: automatic")
       .def_readwrite("stiffness_stages", &StaticOptions::stiffness_stages, "K_c continuation stages")
+      .def_readwrite("stage_tolerance", &StaticOptions::stage_tolerance,
+                     "Ipopt tolerance of intermediate continuation stages (<= 0: tolerance)")
+      .def_readwrite("warm_start", &StaticOptions::warm_start,
+                     "Ipopt: start each continuation stage from the previous stage's multipliers")
       .def_readwrite("fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
       .def_readwrite("stability_tolerance", &StaticOptions::stability_tolerance)
       .def_readwrite("threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")

@@ -39,10 +39,19 @@ void run_stage(const Model& model, int stage, bool final_stage, StageState& s, c
   const StaticProblem problem(model, s.q, options.fixed_coordinates, options.length_scale, energy_scale);
   BackendSettings settings;
   settings.tolerance = options.tolerance;
+  if (!final_stage && options.stage_tolerance > 0.0 && options.backend == StaticBackend::Ipopt &&
+      options.hessian == StaticHessian::Exact)
+    settings.tolerance = std::max(options.tolerance, options.stage_tolerance);
   settings.constraint_tolerance = 1e-2 * options.constraint_tolerance / options.length_scale;
   settings.max_iterations = options.max_iterations;
   settings.max_wall_time = options.max_wall_time;
   settings.exact_hessian = options.hessian == StaticHessian::Exact;
+  settings.linear_solver = options.linear_solver;
+  // (Exact Hessian only: with L-BFGS the warm start multiplied the iterations by 5.)
+  if (options.warm_start && settings.exact_hessian && s.last_backend_stage >= 0 && s.last.backend_success) {
+    settings.warm_lambda = s.last.lambda;
+    settings.warm_mu = s.last.mu;
+  }
   const VectorXd x0 = problem.variables(s.q);
   BackendOutcome out = options.backend == StaticBackend::Ipopt ? solve_with_ipopt(problem, x0, settings)
                                                                : solve_with_slsqp(problem, x0, settings);
@@ -53,6 +62,7 @@ void run_stage(const Model& model, int stage, bool final_stage, StageState& s, c
   add(s.statistics, "constraint_evaluations", out.constraint_evaluations);
   add(s.statistics, "jacobian_evaluations", out.jacobian_evaluations);
   add(s.statistics, "hessian_evaluations", out.hessian_evaluations);
+  add(s.statistics, "evaluation_time", out.evaluation_time);
 
   const bool finite = out.x.allFinite() && out.x.size() == x0.size();
   if (finite && (out.backend_success || final_stage)) {

@@ -1,9 +1,14 @@
 // Ipopt backend of the static problem: exact gradient, exact Hessian of the Lagrangian
-// (or Ipopt's L-BFGS) with the sparsity of the body couplings, MUMPS, no output.
+// (or Ipopt's L-BFGS) with the sparsity of the body couplings, no output. Linear solver:
+// our dense Bunch-Kaufman LDL^T (static_dense_linear.cpp, through Ipopt's MA27 slot;
+// thread-safe) or MUMPS (serialised: not thread-safe). One IpoptApplication per thread
+// and linear solver is kept and reused: its options registry costs more than a small
+// solve's iterations.
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <mutex>
 
@@ -23,12 +28,45 @@ std::mutex& ipopt_mutex() {
   return m;
 }
 
-constexpr double kIpoptInf = 1e20;  // Ipopt treats |bound| >= 1e19 as none
+// The calling thread's application for this linear solver, created and initialised once.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> thread_application(bool dense, Ipopt::ApplicationReturnStatus& status) {
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> apps[2];
+  thread_local Ipopt::ApplicationReturnStatus init_status[2];
+  Ipopt::SmartPtr<Ipopt::IpoptApplication>& app = apps[dense ? 1 : 0];
+  if (IsNull(app)) {
+    if (dense) install_dense_ipopt_linear_solver();
+    app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");  // no banner
+    if (dense) {
+      app->Options()->SetStringValue("linear_solver", "ma27");  // the dense solver in MA27's slot
+      app->Options()->SetStringValue("linear_system_scaling", "none");  // MC19 is not available
+    } else {
+      app->Options()->SetStringValue("linear_solver", "mumps");
+    }
+    // Ipopt relaxes bounds by 1e-8 relative by default: more than our 1e-9 acceptance.
+    app->Options()->SetNumericValue("bound_relax_factor", 1e-12);
+    app->Options()->SetStringValue("mu_strategy", "adaptive");
+    init_status[dense ? 1 : 0] = app->Initialize("");  // no ipopt.opt from the cwd
+  }
+  status = init_status[dense ? 1 : 0];
+  return app;
+}
+
+constexpr double kIpoptInf = 1e20;
+
+// Adds the scope's duration to a counter (the time spent in our own evaluations).
+struct ScopedTimer {
+  explicit ScopedTimer(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double& total_;
+  std::chrono::steady_clock::time_point t0_;
+};  // Ipopt treats |bound| >= 1e19 as none
 
 class StaticTnlp : public Ipopt::TNLP {
  public:
-  StaticTnlp(const StaticProblem& problem, const VectorXd& x0, BackendOutcome& out)
-      : problem_(problem), x0_(x0), out_(out) {}
+  StaticTnlp(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings, BackendOutcome& out)
+      : problem_(problem), x0_(x0), settings_(settings), out_(out) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = problem_.num_variables();
@@ -54,24 +92,34 @@ class StaticTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
-                          Number*) override {
-    if (init_z || init_lambda) return false;  // no warm start of multipliers
+  bool get_starting_point(Index n, bool, Number* x, bool init_z, Number* z_l, Number* z_u, Index m,
+                          bool init_lambda, Number* lambda) override {
     for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    if (init_z)  // no variable bounds: their multipliers are zero
+      for (Index i = 0; i < n; ++i) z_l[i] = z_u[i] = 0.0;
+    if (init_lambda) {
+      const int me = problem_.num_equalities();
+      if (settings_.warm_lambda.size() != me || settings_.warm_mu.size() != m - me) return false;
+      for (int i = 0; i < me; ++i) lambda[i] = settings_.warm_lambda[i];
+      for (Index k = me; k < m; ++k) lambda[k] = settings_.warm_mu[k - me];
+    }
     return true;
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    const ScopedTimer timer(out_.evaluation_time);
     f = problem_.objective(map(x, n));
     return std::isfinite(f);
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    const ScopedTimer timer(out_.evaluation_time);
     Eigen::Map<VectorXd>(g, n) = problem_.objective_gradient(map(x, n));
     return true;
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    const ScopedTimer timer(out_.evaluation_time);
     const VectorXd xv = map(x, n);
     const int me = problem_.num_equalities();
     if (me > 0) Eigen::Map<VectorXd>(g, me) = problem_.equalities(xv);
@@ -80,6 +128,7 @@ class StaticTnlp : public Ipopt::TNLP {
   }
 
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* row, Index* col, Number* values) override {
+    const ScopedTimer timer(out_.evaluation_time);
     const auto& s = problem_.jacobian_structure();
     if (values == nullptr) {
       for (Index e = 0; e < nele; ++e) {
@@ -99,6 +148,7 @@ class StaticTnlp : public Ipopt::TNLP {
 
   bool eval_h(Index n, const Number* x, bool, Number sigma, Index m, const Number* lambda, bool, Index nele,
               Index* row, Index* col, Number* values) override {
+    const ScopedTimer timer(out_.evaluation_time);
     const auto& s = problem_.hessian_structure();
     if (values == nullptr) {
       for (Index e = 0; e < nele; ++e) {
@@ -131,6 +181,7 @@ class StaticTnlp : public Ipopt::TNLP {
   static VectorXd map(const Number* x, Index n) { return Eigen::Map<const VectorXd>(x, n); }
   const StaticProblem& problem_;
   VectorXd x0_;
+  const BackendSettings& settings_;
   BackendOutcome& out_;
 };
 
@@ -164,26 +215,37 @@ const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
 BackendOutcome solve_with_ipopt(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings) {
   BackendOutcome out;
   out.x = x0;
-  Ipopt::SmartPtr<StaticTnlp> tnlp = new StaticTnlp(problem, x0, out);
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetStringValue("linear_solver", "mumps");
+  Ipopt::SmartPtr<StaticTnlp> tnlp = new StaticTnlp(problem, x0, settings, out);
+  const bool dense = settings.linear_solver == StaticLinearSolver::Dense;
+  std::unique_lock<std::mutex> lock(ipopt_mutex(), std::defer_lock);
+  if (!dense) lock.lock();
+  Ipopt::ApplicationReturnStatus status = Ipopt::Solve_Succeeded;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = thread_application(dense, status);
+  if (status != Ipopt::Solve_Succeeded) {
+    out.code = static_cast<int>(status);
+    out.message = std::string("Ipopt initialisation: ") + ipopt_status_name(status);
+    return out;
+  }
   app->Options()->SetNumericValue("tol", settings.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", settings.constraint_tolerance);
   app->Options()->SetNumericValue("acceptable_tol", 1e3 * settings.tolerance);
   app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", settings.max_wall_time);
-  // Ipopt relaxes bounds by 1e-8 relative by default: more than our 1e-9 acceptance.
-  app->Options()->SetNumericValue("bound_relax_factor", 1e-12);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetStringValue("hessian_approximation", settings.exact_hessian ? "exact" : "limited-memory");
-  Ipopt::ApplicationReturnStatus status = app->Initialize("");  // no ipopt.opt from the cwd
-  if (status != Ipopt::Solve_Succeeded) {
-    out.code = static_cast<int>(status);
-    out.message = std::string("Ipopt initialisation: ") + ipopt_status_name(status);
-    return out;
+  const bool warm = settings.warm_lambda.size() == problem.num_equalities() &&
+                    settings.warm_mu.size() == problem.num_inequalities() && problem.num_equalities() +
+                    problem.num_inequalities() > 0;
+  app->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  if (warm) {
+    // The previous stage's point and multipliers are close to this stage's: start with a
+    // small barrier parameter and do not push them into the interior (Ipopt's defaults,
+    // 0.1 and 1e-3, throw most of the warm start away).
+    app->Options()->SetNumericValue("mu_init", 1e-6);
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
+    app->Options()->SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+  } else {
+    app->Options()->SetNumericValue("mu_init", 0.1);
   }
   status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
   out.code = static_cast<int>(status);

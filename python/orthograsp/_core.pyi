@@ -222,6 +222,7 @@ class StaticOptions:
     generalized force x length_scale / energy_scale (dimensionless)."""
     backend: str                 # "ipopt" (reference) or "slsqp"
     hessian: str                 # "exact" or "lbfgs" (Ipopt only)
+    linear_solver: str           # Ipopt: "dense" (LAPACK Bunch-Kaufman, thread-safe) or "mumps" (serialised)
     tolerance: float             # backend tolerance, scaled problem (1e-10)
     max_iterations: int          # per backend call (1000)
     max_wall_time: float         # s per backend call (30)
@@ -231,9 +232,11 @@ class StaticOptions:
     length_scale: float          # m (1e-3)
     energy_scale: float          # J; <= 0: max drive force x 10 length_scale (0)
     stiffness_stages: List[float]  # K_c continuation, each stage from the last; [] = none
+    stage_tolerance: float       # Ipopt's tolerance in intermediate stages, scaled; <= 0: tolerance (1e-6)
+    warm_start: bool             # Ipopt: each stage starts from the last stage's multipliers (True)
     fixed_coordinates: List[int]   # indices into q kept at their start value
     stability_tolerance: float   # relative, neutral band of the reduced Hessian (1e-9)
-    threads: int                 # multistart worker threads (Ipopt calls are serialised: MUMPS)
+    threads: int                 # multistart worker threads (Ipopt with MUMPS is serialised)
     merge_tolerance: float       # m / rad, two end points closer are one minimum (1e-6)
     contact_force_threshold: float  # N, a contact touches above this (0.5)
     net_force_ratio: float       # holds: |net contact force| <= ratio x hold force (1e-2)

@@ -154,3 +154,48 @@ def test_threads_give_the_same_numbers_as_sequential_runs():
         w.join()
     for a, b in zip(sequential, threaded):
         assert np.array_equal(a, b)
+
+
+def test_disk_indentation_with_mumps_and_without_warm_start():
+    # Ipopt with the dense KKT solver (default) and with MUMPS, warm and cold stages, loose
+    # and tight intermediate tolerances: the same verified point within 1e-9 m.
+    backend = "ipopt"
+    results = []
+    for linear_solver, warm, stage_tol in (("dense", True, 1e-6), ("mumps", True, 1e-6), ("dense", False, 0.0)):
+        o = disk_options(backend)
+        o.linear_solver, o.warm_start, o.stage_tolerance = linear_solver, warm, stage_tol
+        o.stiffness_stages = [1e5, 1e7]
+        r = og.StaticSolver(pressed_disk(1e9), o).solve(np.array([0.0, 0.0199, 0.0]))
+        assert r.success, r.reason
+        results.append(r.q)
+    for q in results[1:]:
+        assert np.max(np.abs(q - results[0])) <= 1e-9
+
+
+def test_linear_solver_option():
+    o = og.StaticOptions()
+    assert o.linear_solver == "dense" and o.warm_start and o.stage_tolerance == 1e-6
+    o.linear_solver = "mumps"
+    assert o.linear_solver == "mumps"
+    with pytest.raises(ValueError):
+        o.linear_solver = "ma57"
+
+
+def test_multistart_same_minima_with_every_speed_option():
+    # Multistart on the spring four-bar's crank angle is not available (no object), so use
+    # the disk: dense vs MUMPS, warm vs cold, threads 1 vs 2 give the same minima.
+    starts = np.array([[0.0, 0.0199], [0.01, 0.0199], [0.01, 0.0199], [0.005, 0.0195]])
+    ref = None
+    for linear_solver, warm, threads in (("mumps", False, 1), ("dense", True, 1), ("dense", True, 2)):
+        o = disk_options()
+        o.fixed_coordinates = [2]
+        o.stiffness_stages = [1e5, 1e7]
+        o.linear_solver, o.warm_start, o.threads = linear_solver, warm, threads
+        if not warm:
+            o.stage_tolerance = 0.0
+        r = og.StaticSolver(pressed_disk(1e9), o).solve_multistart(np.array([0.0, 0.0199, 0.0]), "disk", starts)
+        minima = sorted((round(m.q[0], 6), m.starts) for m in r.minima)
+        if ref is None:
+            ref = (r.status, minima, [m.q for m in r.minima])
+        else:
+            assert (r.status, minima) == ref[:2]

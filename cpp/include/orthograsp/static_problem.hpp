@@ -83,6 +83,7 @@ struct BackendOutcome {
   int iterations = 0;
   int objective_evaluations = 0, gradient_evaluations = 0, constraint_evaluations = 0,
       jacobian_evaluations = 0, hessian_evaluations = 0;
+  double evaluation_time = 0.0;  // s in our callbacks (Ipopt; SLSQP: 0)
 };
 
 struct BackendSettings {
@@ -91,7 +92,14 @@ struct BackendSettings {
   int max_iterations = 1000;
   double max_wall_time = 30.0;
   bool exact_hessian = true;
+  StaticLinearSolver linear_solver = StaticLinearSolver::Dense;
+  // Ipopt warm start: scaled multipliers of [equalities; inequalities] from the previous
+  // continuation stage (same scaling); empty: a cold start.
+  VectorXd warm_lambda, warm_mu;
 };
+
+// Registers the dense KKT solver of static_dense_linear.cpp as Ipopt's MA27 (idempotent).
+void install_dense_ipopt_linear_solver();
 
 BackendOutcome solve_with_ipopt(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings);
 BackendOutcome solve_with_slsqp(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings);

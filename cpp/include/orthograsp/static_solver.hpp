@@ -20,10 +20,15 @@ namespace orthograsp {
 
 enum class StaticBackend { Ipopt, Slsqp };
 enum class StaticHessian { Exact, Lbfgs };  // Ipopt only; SLSQP builds its own BFGS update
+// Ipopt's linear solver: Dense, a dense Bunch-Kaufman LDL^T (LAPACK) in Ipopt's MA27 slot,
+// thread-safe and far cheaper per call on problems of our size; Mumps, Ipopt's own (calls
+// serialised process-wide: MUMPS is not thread-safe).
+enum class StaticLinearSolver { Dense, Mumps };
 
 struct StaticOptions {
   StaticBackend backend = StaticBackend::Ipopt;
   StaticHessian hessian = StaticHessian::Exact;
+  StaticLinearSolver linear_solver = StaticLinearSolver::Dense;  // Ipopt only
 
   // Backend stopping tolerance, on the scaled problem (see length_scale, energy_scale).
   double tolerance = 1e-10;
@@ -49,6 +54,12 @@ struct StaticOptions {
   // stage value and starts from the previous stage's solution; the final solve always
   // uses the model as given (skipped when the last stage equals it). Empty: one solve.
   std::vector<double> stiffness_stages;
+  // Ipopt's tolerance in the intermediate stages (scaled; <= 0: tolerance). Only the
+  // final stage's point is verified, the others only have to bring it close. (SLSQP keeps
+  // `tolerance`: its step test stops it short of the point on a loose tolerance.)
+  double stage_tolerance = 1e-6;
+  // Ipopt: each stage starts from the previous stage's multipliers (warm_start_init_point).
+  bool warm_start = true;
 
   // Coordinates kept at their start value (e.g. a frictionless object's rotation).
   std::vector<int> fixed_coordinates;
@@ -58,7 +69,7 @@ struct StaticOptions {
   double stability_tolerance = 1e-9;
 
   // Multistart.
-  int threads = 1;                   // NB: Ipopt calls are serialised (MUMPS is not thread-safe)
+  int threads = 1;                   // NB: Ipopt calls with MUMPS are serialised (not thread-safe)
   double merge_tolerance = 1e-6;     // m / rad: two solutions closer than this are one
   double contact_force_threshold = 0.5;  // N: a contact "touches" above this normal force
   double net_force_ratio = 1e-2;     // |net contact force on object| <= ratio x hold force
