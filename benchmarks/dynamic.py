@@ -147,7 +147,6 @@ def hand_surrogate(K):
     A = np.array([-0.025, 0.02])
     s.add_point("LPP", "rod_pin", [0.02, 0])
     ang = math.atan2(*(A - B0)[::-1])
-    length0 = float(np.linalg.norm(A - B0))
     s.add_body("barrel", 0.004, 0.004 * 0.036**2 / 12, [0.018, 0])
     s.add_body("rod", 0.003, 0.003 * 0.063**2 / 12, [-0.0315, 0])
     s.add_point("ground", "B0", list(B0))

@@ -8,10 +8,7 @@ from importlib import resources
 import pytest
 
 from orthograsp.cli import main
-from orthograsp.solve import solvers_available
 
-has_static = solvers_available()["static"]
-has_dynamic = solvers_available()["dynamic"]
 
 
 def run(*args, cwd=None):
@@ -87,7 +84,6 @@ JSON_KEYS = {"status", "F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio"
              "contacts", "joint_angles_deg", "statistics"}
 
 
-@pytest.mark.skipif(not has_static, reason="StaticSolver not in this build of orthograsp._core")
 def test_solve_static_json():
     proc = run("solve", "exemplary", "--model", "static", "--set", "L_T_mm=40", "--set", "D_obj_mm=75", "--json")
     assert proc.returncode == 0, proc.stderr
@@ -108,7 +104,6 @@ def test_solve_static_json():
     assert d["parameters"]["L_T_mm"] == 40 and d["parameters"]["contact_stiffness"] == 1e9
 
 
-@pytest.mark.skipif(not has_dynamic, reason="DynamicSolver not in this build of orthograsp._core")
 def test_solve_dynamic_json():
     proc = run("solve", "exemplary", "--model", "dynamic", "--json")
     assert proc.returncode == 0, proc.stderr
@@ -119,7 +114,6 @@ def test_solve_dynamic_json():
     assert any(abs(c["tangential_force_N"]) >= 0 for c in d["contacts"])
 
 
-@pytest.mark.skipif(not has_static, reason="StaticSolver not in this build of orthograsp._core")
 def test_solver_failure_exits_nonzero():
     # at 0.02 MPa (1.0 N on the rod) the springs keep the finger open: no minimum holds the object
     proc = run("solve", "exemplary", "--set", "pressure_MPa=0.02", "--json")

@@ -2,14 +2,9 @@
 model (issue 4): coordinates within 1e-5 (m or rad), contact force within 1e-5 relative.
 Damping changes the path, not the equilibrium, so the static model ignores it."""
 import numpy as np
-import pytest
 
 import orthograsp as og
 from conftest import disk_on_segment_spec, four_bar_guess, four_bar_spec
-
-if not hasattr(og, "DynamicSolver"):
-    pytest.skip("no DynamicSolver in this build", allow_module_level=True)
-
 
 def settled(model, q0, t_end=5.0):
     o = og.DynamicOptions()

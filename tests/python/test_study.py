@@ -3,7 +3,6 @@
 import csv
 import io
 import json
-import math
 import re
 import shutil
 
@@ -13,8 +12,6 @@ from orthograsp.concepts import exemplary
 from orthograsp.solve import solvers_available
 from orthograsp.study import COLUMNS, ProgressBar, findings, format_table, read_rows, run_study, study_plan
 
-needs_solvers = pytest.mark.skipif(not all(solvers_available().values()),
-                                   reason="StaticSolver/DynamicSolver not in this build of orthograsp._core")
 
 
 def test_plan_is_the_papers_3x3_for_three_series():
@@ -90,15 +87,13 @@ def test_format_table_has_the_columns():
 # ---- end to end -------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def study_dir(tmp_path_factory):
-    if not all(solvers_available().values()):
-        pytest.skip("StaticSolver/DynamicSolver not in this build of orthograsp._core")
+    assert all(solvers_available().values()), "both solvers must be in the compiled module"
     out = tmp_path_factory.mktemp("study")
     result = run_study(out, jobs=2, progress=False)
     return out, result
 
 
 @pytest.mark.slow
-@needs_solvers
 def test_end_to_end_study_every_case_converges(study_dir):
     out, result = study_dir
     rows = read_rows(out / "results.csv")
@@ -117,7 +112,6 @@ def test_end_to_end_study_every_case_converges(study_dir):
 
 
 @pytest.mark.slow
-@needs_solvers
 def test_end_to_end_equilibrium_checks(study_dir):
     out, _ = study_dir
     cases = sorted((out / "cases").glob("*.json"))
@@ -138,7 +132,6 @@ def test_end_to_end_equilibrium_checks(study_dir):
 
 
 @pytest.mark.slow
-@needs_solvers
 def test_end_to_end_report_states_static_dynamic_agreement(study_dir):
     out, _ = study_dir
     rows = read_rows(out / "results.csv")
@@ -159,7 +152,6 @@ def test_end_to_end_report_states_static_dynamic_agreement(study_dir):
 
 
 @pytest.mark.slow
-@needs_solvers
 def test_interrupted_study_continues_and_loses_nothing(study_dir, tmp_path):
     out, _ = study_dir
     part = tmp_path / "part"

@@ -9,7 +9,7 @@ The builder is generic: it knows nothing about hands. Per model kind:
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Tuple
+from typing import Dict, Tuple
 
 import numpy as np
 
