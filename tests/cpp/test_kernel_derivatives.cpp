@@ -7,6 +7,7 @@
 #include <random>
 
 #include "check.hpp"
+#include "finite_differences.hpp"
 #include "models.hpp"
 #include "orthograsp/kernel.hpp"
 
@@ -199,24 +200,11 @@ ModelSpec kitchen_sink() {
   return s;
 }
 
-double rel_err(const MatrixXd& a, const MatrixXd& fd) {
-  return (a - fd).cwiseAbs().maxCoeff() / (1.0 + a.cwiseAbs().maxCoeff());
-}
+double rel_err(const MatrixXd& a, const MatrixXd& b) { return fd::relative_error(a, b); }
 
-// Central differences of a vector function of q, Richardson-extrapolated (error O(h^4)):
-// indentations in the fixtures are ~1e-4 m, so plain O(h^2) differences are not enough.
 template <class Fn>
 MatrixXd fd_jacobian(const Fn& fn, const VectorXd& x) {
-  const VectorXd f0 = fn(x);
-  MatrixXd J(f0.size(), x.size());
-  auto central = [&](int i, double h) {
-    VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    return VectorXd((fn(xp) - fn(xm)) / (2 * h));
-  };
-  for (int i = 0; i < x.size(); ++i) J.col(i) = (4.0 * central(i, kH / 2) - central(i, kH)) / 3.0;
-  return J;
+  return fd::jacobian(fn, x, kH);
 }
 
 struct TestState {

@@ -5,6 +5,7 @@
 // Tolerance: |analytic - FD| <= 1e-6 * (1 + max|analytic|), FD step 1e-6 in the scaled
 // variables, Richardson-extrapolated (O(h^4)).
 #include "check.hpp"
+#include "finite_differences.hpp"
 #include "models.hpp"
 #include "orthograsp/assembly.hpp"
 #include "orthograsp/static_problem.hpp"
@@ -67,21 +68,8 @@ ModelSpec loaded_four_bar() {
   return s;
 }
 
-template <class Fn>
-MatrixXd fd(const Fn& fn, const VectorXd& x) {
-  const VectorXd f0 = fn(x);
-  MatrixXd J(f0.size(), x.size());
-  auto central = [&](int i, double h) {
-    VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    return VectorXd((fn(xp) - fn(xm)) / (2 * h));
-  };
-  for (int i = 0; i < x.size(); ++i) J.col(i) = (4.0 * central(i, 0.5e-6) - central(i, 1e-6)) / 3.0;
-  return J;
-}
-
-double rel(const MatrixXd& a, const MatrixXd& b) { return (a - b).cwiseAbs().maxCoeff() / (1.0 + a.cwiseAbs().maxCoeff()); }
+using fd::jacobian;
+double rel(const MatrixXd& a, const MatrixXd& b) { return fd::relative_error(a, b); }
 
 }  // namespace
 
@@ -109,11 +97,11 @@ TEST_CASE(scaled_problem_derivatives_match_finite_differences) {
     VectorXd x = p.variables(q) + VectorXd::LinSpaced(p.num_variables(), -0.05, 0.05);
     const std::string where = " at along = " + std::to_string(along);
     const double eg = rel(p.objective_gradient(x).transpose(),
-                          fd([&](const VectorXd& y) { return VectorXd::Constant(1, p.objective(y)); }, x));
+                          jacobian([&](const VectorXd& y) { return VectorXd::Constant(1, p.objective(y)); }, x));
     check::report(eg <= 1e-6, __FILE__, __LINE__, "objective gradient" + where + ": " + std::to_string(eg));
-    const double ej = rel(p.equality_jacobian(x), fd([&](const VectorXd& y) { return p.equalities(y); }, x));
+    const double ej = rel(p.equality_jacobian(x), jacobian([&](const VectorXd& y) { return p.equalities(y); }, x));
     check::report(ej <= 1e-6, __FILE__, __LINE__, "equality Jacobian" + where + ": " + std::to_string(ej));
-    const double ei = rel(p.inequality_jacobian(x), fd([&](const VectorXd& y) { return p.inequalities(y); }, x));
+    const double ei = rel(p.inequality_jacobian(x), jacobian([&](const VectorXd& y) { return p.inequalities(y); }, x));
     check::report(ei <= 1e-6, __FILE__, __LINE__, "inequality Jacobian" + where + ": " + std::to_string(ei));
     // Hessian of the Lagrangian sigma f + lambda.g + mu.h against FD of its gradient.
     const double sigma = 0.7;
@@ -124,7 +112,7 @@ TEST_CASE(scaled_problem_derivatives_match_finite_differences) {
              p.inequality_jacobian(y).transpose() * mu;
     };
     const MatrixXd H = p.lagrangian_hessian(x, sigma, lambda, mu);
-    const double eh = rel(H, fd(lagrangian_gradient, x));
+    const double eh = rel(H, jacobian(lagrangian_gradient, x));
     check::report(eh <= 1e-6, __FILE__, __LINE__, "Lagrangian Hessian" + where + ": " + std::to_string(eh));
     CHECK(rel(H, H.transpose()) <= 1e-12);
     // The declared sparsity covers every nonzero of the Hessian's lower triangle.
