@@ -12,8 +12,10 @@ expression can never run arbitrary code.
 from __future__ import annotations
 
 import ast
+import functools
 import math
 import operator
+import threading
 from typing import Callable, Dict, Mapping
 
 __all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "names_in", "check_identifier"]
@@ -59,13 +61,25 @@ def check_identifier(name: str) -> bool:
     return name.isidentifier() and name not in FUNCTIONS and name not in CONSTANTS and not name.startswith("_")
 
 
+# CPython 3.11's ast.parse is not thread-safe ("AST constructor recursion depth mismatch"
+# when a study builds cases on several threads): parse under a lock, and only once per
+# text (the trees are only read afterwards).
+_PARSE_LOCK = threading.Lock()
+
+
 def _parse(text: str) -> ast.Expression:
     if not isinstance(text, str):
         raise ExpressionError(f"expected an expression string, got {type(text).__name__}")
     if len(text) > _MAX_LENGTH:
         raise ExpressionError(f"expression longer than {_MAX_LENGTH} characters")
+    return _parse_cached(text.strip())
+
+
+@functools.lru_cache(maxsize=4096)
+def _parse_cached(text: str) -> ast.Expression:
     try:
-        return ast.parse(text.strip(), mode="eval")
+        with _PARSE_LOCK:
+            return ast.parse(text, mode="eval")
     except SyntaxError as exc:
         raise ExpressionError(f"cannot parse expression {text!r}: {exc.msg}") from None
 
