@@ -61,8 +61,9 @@ def _parser() -> argparse.ArgumentParser:
 
     w = sub.add_parser("show", help="draw a concept's assembled starting configuration")
     w.add_argument("concept")
-    w.add_argument("--model", choices=("static", "dynamic"), default="static",
-                   help="which start state (dynamic: the placement protocol)")
+    w.add_argument("--model", choices=("static", "dynamic"), default="dynamic",
+                   help="which start state: dynamic (default) is the placement protocol, nothing touching; "
+                        "static is the spring rest posture with the object at [start] (the multistart moves it)")
     w.add_argument("--set", action="append", metavar="NAME=VALUE")
     w.add_argument("--out", default="concept.png", help="PNG file (default concept.png)")
     return p
