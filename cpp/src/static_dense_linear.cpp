@@ -17,7 +17,6 @@
 //   ma27cd(N, A, LA, IW, LIW, W, ..., RHS)   solve in place
 // We keep the factor (N x N, column-major, lower) in A and LAPACK's pivots in IW.
 #include <HSLLoader.h>
-#include <dlfcn.h>
 
 #include <algorithm>
 #include <cmath>
@@ -136,26 +135,9 @@ void dense_ma27cd(ipfint* n, double* a, ipfint*, ipfint* iw, ipfint*, double*, i
 }  // namespace
 
 // Installs the dense solver as Ipopt's "ma27" (once per process; idempotent).
-// The system OpenBLAS (which dsytrf runs on) is also set to one thread: on ~75 x 75
-// matrices its thread pool's wake-ups cost more than they save (measured: the hand's
-// 42-start multistart 0.45-0.57 s -> 0.37-0.42 s). Only the system OpenBLAS is affected;
-// numpy from PyPI carries its own.
 void install_dense_ipopt_linear_solver() {
   static std::once_flag once;
-  std::call_once(once, [] {
-    LSL_setMA27(dense_ma27ad, dense_ma27bd, dense_ma27cd, dense_ma27id);
-    using SetThreads = void (*)(int);
-    void* sym = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    // A Python extension's libraries are loaded locally: look in the BLAS already mapped.
-    for (const char* lib : {"libblas.so.3", "liblapack.so.3", "libopenblas.so.0"}) {
-      if (sym) break;
-      if (void* handle = dlopen(lib, RTLD_LAZY | RTLD_NOLOAD)) {
-        sym = dlsym(handle, "openblas_set_num_threads");
-        dlclose(handle);
-      }
-    }
-    if (sym) reinterpret_cast<SetThreads>(sym)(1);
-  });
+  std::call_once(once, [] { LSL_setMA27(dense_ma27ad, dense_ma27bd, dense_ma27cd, dense_ma27id); });
 }
 
 }  // namespace orthograsp
