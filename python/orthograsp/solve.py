@@ -20,6 +20,7 @@ import numpy as np
 
 from . import _core
 from .concepts import Built, Concept, build
+from .interfaces import case_interfaces, interface_columns, interfaces_json
 from .metrics import EquilibriumChecks, GraspMetrics, equilibrium_checks, grasp_metrics
 
 __all__ = ["SolverUnavailable", "CaseResult", "solve_case", "solve_static", "solve_dynamic", "validity",
@@ -64,6 +65,7 @@ class CaseResult:
     flags: List[str] = field(default_factory=list)
     minima: List[Dict[str, Any]] = field(default_factory=list)
     built: Optional[Built] = None
+    interfaces: Optional[Dict[str, Any]] = None  # name -> interfaces.InterfaceForce
 
     def to_json(self) -> Dict[str, Any]:
         m = self.metrics
@@ -88,6 +90,9 @@ class CaseResult:
             "flags": self.flags,
             "statistics": {k: _num(v) for k, v in self.statistics.items()},
         }
+        if self.built is not None and self.built.rc.interfaces:
+            out.update(interface_columns(self.interfaces, self.built.rc))
+            out["interfaces"] = interfaces_json(self.interfaces)
         if self.model == "static":
             out["stability"] = self.stability
             out["minima"] = self.minima
@@ -200,6 +205,7 @@ def solve_static(built: Built, starts: Optional[np.ndarray] = None) -> CaseResul
         out.flags.append(f"stability: {best[2].verdict}")
     out.metrics = grasp_metrics(rc, model, out.q)
     out.checks = equilibrium_checks(rc, model, out.q)
+    out.interfaces = case_interfaces(built, res, out.q)
     out.flags += limit_flags(built, out.q)
     return out
 
@@ -231,6 +237,7 @@ def solve_dynamic(built: Built) -> CaseResult:
             out.checks = equilibrium_checks(rc, model, out.q, t=t_final)
         except ValueError:
             out.checks = None
+        out.interfaces = case_interfaces(built, res, out.q, t_final)
         out.flags += limit_flags(built, out.q)
         m = out.metrics
         finger = any(c["normal_force_N"] > rc.static.min_contact_force for c in m.contacts if c["group"] == "finger")

@@ -27,6 +27,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .concepts import Concept, ConceptError, build, load_concept
+from .interfaces import interface_column_names, interface_columns
 from .solve import CaseResult, compare_with_static, solve_dynamic, solve_static
 
 __all__ = ["COLUMNS", "Series", "study_plan", "run_study", "read_rows", "write_report", "format_table",
@@ -182,6 +183,7 @@ def _row_from(case: Case, res: CaseResult) -> Dict[str, str]:
         "F_pull_N": num(m.F_pull_N if m else None), "torque_ratio": num(m.torque_ratio if m else None),
         "contacts": "+".join(m.touching) if m else "", "cylinder_length_mm": num(m.cylinder_length_mm if m else None),
         "solve_time_s": num(res.solve_time_s, "{:.4f}"),
+        **{k: num(v) for k, v in interface_columns(res.interfaces, res.built.rc if res.built else None).items()},
     }
 
 
@@ -251,8 +253,15 @@ def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Seq
     references: Dict[Tuple, CaseResult] = {}
     # static first: their results are the references of the dynamic rows
     todo.sort(key=lambda c: 0 if c.series.model == "static" else 1)
+    fields = COLUMNS + interface_column_names(base.resolve("static"))
+    if not new_file and existing and list(existing[0]) != fields:  # older file: same rows, new columns
+        kept = read_rows(csv_path)
+        with csv_path.open("w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=fields, restval="", extrasaction="ignore")
+            w.writeheader()
+            w.writerows(kept)
     with csv_path.open("a", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=COLUMNS)
+        writer = csv.DictWriter(fh, fieldnames=fields, restval="")
         if new_file:
             writer.writeheader()
             fh.flush()

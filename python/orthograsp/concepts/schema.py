@@ -238,6 +238,7 @@ class Resolved:
     static: RStatic
     dynamic: RDynamic
     length_unit: float  # SI factor of the file's length unit (for reports)
+    interfaces: Dict[str, Any] = field(default_factory=dict)  # orthosis fixations (orthograsp.interfaces)
 
     def contact_group(self, group: str) -> List[str]:
         return [c.name for c in self.contacts.values() if c.group == group]
@@ -355,7 +356,8 @@ class _Reader:
 
 # ---- the concept ------------------------------------------------------------------------------
 _TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
-              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study")
+              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study",
+              "interfaces")
 _LAW_FIELDS = ("law", "stiffness", "exponent", "restitution", "onset_velocity_floor", "friction",
                "transition_velocity")
 _LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
@@ -441,8 +443,12 @@ class Concept:
         metrics = _read_metrics(r, d.get("metrics"), bodies, joints, contacts, actuators)
         static = _read_static(r, d.get("static"), variables, units)
         dynamic = _read_dynamic(r, d.get("dynamic"))
-        return Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
-                        contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+        resolved = Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
+                            contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+        from ..interfaces import read_interfaces  # late: the interfaces module imports the kernel
+
+        resolved.interfaces = read_interfaces(r, d.get("interfaces"), bodies, joints, actuators)
+        return resolved
 
     # -- the study section (validated by orthograsp.study) ------------------------------
     @property
