@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -66,6 +67,10 @@ def _parser() -> argparse.ArgumentParser:
                         "static is the spring rest posture with the object at [start] (the multistart moves it)")
     w.add_argument("--set", action="append", metavar="NAME=VALUE")
     w.add_argument("--out", default="concept.png", help="PNG file (default concept.png)")
+    from .cli_views import add_commands, add_show_result
+
+    add_show_result(w)
+    add_commands(sub)
     return p
 
 
@@ -87,7 +92,7 @@ def _cmd_study(args) -> int:
     for line in (result["report"] or "").splitlines():
         if line.startswith("- ") and ("reproduced" in line or "comparison" in line):
             print(line)
-    print(f"\nwritten: {args.out}/results.csv, fig4.png, fig4.svg, configurations.png, REPORT.md")
+    print(f"\nwritten: {args.out}/results.csv, fig4.png, fig4.svg, configurations_<series>.png, REPORT.md")
     bad = [r for r in rows if r["status"] not in ("converged", "settled")]
     if bad:
         print(f"{len(bad)} of {len(rows)} cases did not succeed: "
@@ -111,10 +116,14 @@ def _cmd_solve(args) -> int:
         if flag:
             res.flags.append(flag)
     if args.out and res.q is not None:
-        from .figures import save_configuration
-        save_configuration(built, res.q, args.out, title=f"{args.model}: {res.status}")
+        from .interfaces import interfaces_json
+        from .sheets import save_state
+        save_state(built, res.q, args.out, title=f"{concept.name}, {args.model}: {res.status}",
+                   t=res.time if math.isfinite(res.time) else 1e9, interfaces=interfaces_json(res.interfaces))
     if args.json:
-        print(json.dumps(res.to_json(), indent=1, allow_nan=False, default=_json_default))
+        out = res.to_json()
+        out["q"] = None if res.q is None else [float(x) for x in res.q]  # for `show --result`
+        print(json.dumps(out, indent=1, allow_nan=False, default=_json_default))
     else:
         m = res.metrics
         print(f"{args.model}: {res.status} ({res.reason}) in {res.solve_time_s:.3f} s")
@@ -127,6 +136,8 @@ def _cmd_solve(args) -> int:
                           f"{c['tangential_force_N']:.3f} N, at ({c['point_mm'][0]:.2f}, {c['point_mm'][1]:.2f}) mm, "
                           f"indentation {c['indentation_mm']:.4f} mm")
             print("  joints [deg]: " + ", ".join(f"{k} {v:.2f}" for k, v in m.joint_angles_deg.items()))
+            for name, f in (res.interfaces or {}).items():
+                print(f"  fixation {name}: normal {f.normal_N:.3f} N (into the skin), shear {f.shear_N:.3f} N")
         for f in res.flags:
             print(f"  flag: {f}")
     if not res.success:
@@ -151,6 +162,10 @@ def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
 
+    if args.result:
+        from .cli_views import show_result
+
+        return show_result(args)
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
     save_configuration(built, built.q0, args.out, title=f"{concept.name}: start ({args.model} model)")
@@ -161,7 +176,9 @@ def _cmd_show(args) -> int:
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show}[args.command](args)
+        handler = getattr(args, "handler", None) or {"study": _cmd_study, "solve": _cmd_solve,
+                                                     "show": _cmd_show}[args.command]
+        return handler(args)
     except KeyboardInterrupt:
         print("orthograsp: interrupted (a study re-run on the same --out continues)", file=sys.stderr)
         return 130

@@ -4,7 +4,7 @@ Writes, in DIR:
   results.csv          one row per series x case (appended and flushed row by row);
   cases/<row>.json     everything about that row (metrics, checks, state q, v, flags);
   fig4.png / fig4.svg  the layout of the paper's Fig 4;
-  configurations.png   every equilibrium drawn;
+  configurations_<series>.png   every equilibrium drawn, one 3 x 3 sheet per series;
   REPORT.md            the table and the paper's findings, reproduced or not.
 
 Re-running on the same DIR skips the rows already in results.csv: an interrupted study
@@ -314,7 +314,8 @@ def load_case(out: Path, row: Dict[str, str]) -> Optional[Dict]:
 
 
 def make_figures(out: Path, base: Concept, rows: List[Dict[str, str]], plan: List[Case]) -> None:
-    from .figures import configurations_figure, fig4
+    from .figures import fig4
+    from .sheets import series_sheets
 
     mu = base.resolve("static").metrics.pull_friction_coefficient
     fig4(rows, str(Path(out) / "fig4"), mu_pull=mu)
@@ -328,9 +329,12 @@ def make_figures(out: Path, base: Concept, rows: List[Dict[str, str]], plan: Lis
         built = build(_case_concept(base, case), case.series.model)
         t = info.get("final_time_s") or 1e9
         fh = f"{float(r['F_hold_N']):.2f}" if r["F_hold_N"] else "-"
-        title = f"{r['model']} L_T={r['L_T_mm']} D={r['D_obj_mm']}\n{r['status']} F_hold={fh} N"
-        panels.append({"built": built, "q": np.array(info["q"]), "title": title, "t": float(t)})
-    configurations_figure(panels, Path(out) / "configurations.png", columns=9)
+        grid = [f"{k}={_fmt(v)}" for k, v in case.values]
+        panels.append({"built": built, "q": np.array(info["q"]), "t": float(t), "series": case.series.name,
+                       "row": grid[0] if grid else "", "col": ", ".join(grid[1:]),
+                       "title": f"{', '.join(grid)}: {r['status']}, F_hold = {fh} N",
+                       "interfaces": info.get("interfaces")})
+    series_sheets(panels, Path(out), stem="configurations")
 
 
 # ---- the report --------------------------------------------------------------------------------
@@ -490,7 +494,7 @@ def write_report(out: Path, rows: List[Dict[str, str]], base: Concept) -> str:
               "- a dynamic row is flagged 'not the static grasp' when its object centre is more than 1 mm from the "
               "static model's equilibrium at the same parameters (same K_c), F_hold differs by more than 5 %, or "
               "other elements touch."]
-    lines += ["", "Files: `results.csv`, `fig4.png`/`fig4.svg`, `configurations.png`, `cases/*.json`.", ""]
+    lines += ["", "Files: `results.csv`, `fig4.png`/`fig4.svg`, `configurations_<series>.png`, `cases/*.json`.", ""]
     text = "\n".join(lines)
     (out / "REPORT.md").write_text(text)
     return text

@@ -99,7 +99,9 @@ def test_end_to_end_study_every_case_converges(study_dir):
     rows = read_rows(out / "results.csv")
     assert len(rows) == 27
     with (out / "results.csv").open() as fh:
-        assert next(csv.reader(fh)) == COLUMNS
+        header = next(csv.reader(fh))
+    assert header[:len(COLUMNS)] == COLUMNS
+    assert header[len(COLUMNS):] == [f"{n}_{k}_N" for n in ("C", "Q", "H") for k in ("normal", "shear")]
     assert {r["model"] for r in rows} == {"static", "dynamic", "dynamic_stiff"}
     for r in rows:
         expected = "converged" if r["model"] == "static" else "settled"
@@ -107,7 +109,9 @@ def test_end_to_end_study_every_case_converges(study_dir):
         assert float(r["F_hold_N"]) > 0 and float(r["F_pull_N"]) == pytest.approx(0.12 * float(r["F_hold_N"]),
                                                                                   rel=1e-5)
         assert 63 <= float(r["cylinder_length_mm"]) <= 99.1
-    for name in ("fig4.png", "fig4.svg", "configurations.png", "REPORT.md"):
+        assert all(r[f"{n}_{k}_N"] != "" for n in ("C", "Q", "H") for k in ("normal", "shear")), r
+    for name in ("fig4.png", "fig4.svg", "REPORT.md") + tuple(
+            f"configurations_{s}.png" for s in ("static", "dynamic", "dynamic_stiff")):
         assert (out / name).stat().st_size > 1000, name
 
 

@@ -357,7 +357,7 @@ class _Reader:
 # ---- the concept ------------------------------------------------------------------------------
 _TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
               "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study",
-              "interfaces")
+              "interfaces", "rom")
 _LAW_FIELDS = ("law", "stiffness", "exponent", "restitution", "onset_velocity_floor", "friction",
                "transition_velocity")
 _LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")

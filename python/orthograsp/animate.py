@@ -1,0 +1,241 @@
+"""An animation of the dynamic run: from the placement start until settled.
+
+Left: the bodies and the contact forces on the object (arrows, length proportional to the
+force). Right: time traces of F_hold, the stroke joint's length (the cylinder) and the
+kinetic energy, with the hold release and the settle instant marked and a cursor at the
+frame's time.
+
+The run's interesting part (placement, impacts, the grasp closing) takes a fraction of a
+second; the settling creep that follows can take seconds. Frames are therefore spaced
+uniformly in log(1 + t / tau) rather than in t, so that a ~10 s video shows both; the
+clock in the title is the simulated time.
+
+Writers: matplotlib.animation with Pillow (GIF) or ffmpeg (MP4); :func:`check_writer`
+tells before any solving whether the requested format can be written.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import animation  # noqa: E402
+from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
+
+from . import _core  # noqa: E402
+from .roles import role  # noqa: E402
+
+__all__ = ["WriterUnavailable", "check_writer", "Run", "run_with_history", "frame_times", "animate",
+           "draw_frame", "DEFAULT_FRAMES", "DEFAULT_FPS"]
+
+DEFAULT_FPS = 10
+DEFAULT_FRAMES = 100  # 10 s at 10 frames/s
+WARP_TIME_S = 0.02  # tau of the frame spacing: the first tens of ms get as many frames as the next decade
+
+
+class WriterUnavailable(RuntimeError):
+    """The requested video format cannot be written on this machine."""
+
+
+def check_writer(path) -> str:
+    """'pillow' for .gif, 'ffmpeg' for .mp4; raises WriterUnavailable otherwise."""
+    ext = Path(path).suffix.lower()
+    if ext == ".gif":
+        if not animation.writers.is_available("pillow"):
+            raise WriterUnavailable("writing a GIF needs Pillow (pip install pillow)")
+        return "pillow"
+    if ext == ".mp4":
+        if shutil.which("ffmpeg") is None or not animation.writers.is_available("ffmpeg"):
+            raise WriterUnavailable("writing an MP4 needs ffmpeg, which is not installed on this machine "
+                                    "(apt-get install ffmpeg), or write a .gif instead")
+        return "ffmpeg"
+    raise WriterUnavailable(f"--out {path}: unknown video format '{ext}' (use .gif or .mp4)")
+
+
+@dataclass
+class Run:
+    """A dynamic run with its recorded history and what the traces need (SI)."""
+
+    built: object
+    result: object
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    kinetic_energy: np.ndarray
+    hold_force: np.ndarray  # N, F_hold at every history sample
+    stroke: np.ndarray  # m, the stroke joint's reported length at every sample
+    release_time: float  # s, the last hold release (NaN: none)
+    settle_time: float  # s, NaN when not settled
+    onsets: List[tuple]  # (time, contact index, onset velocity)
+
+    def onset_at(self, t: float, n: int) -> np.ndarray:
+        """Onset velocities of the contacts at time t (the last onset event before t)."""
+        out = np.zeros(n)
+        for te, k, vel in self.onsets:
+            if te <= t:
+                out[k] = vel
+        return out
+
+
+def run_with_history(built) -> Run:
+    """Solve the dynamic model of a built concept, recording every integrator step."""
+    from .solve import dynamic_options  # late: the engine owns the solver options
+
+    if built.kind != "dynamic":
+        raise ValueError("animate needs the dynamic model (build(concept, 'dynamic'))")
+    opts = dynamic_options(built)
+    opts.record_history = True
+    opts.history_every = 1
+    res = _core.DynamicSolver(built.model, opts).solve(built.q0)
+    h = res.history
+    t = np.asarray(h.t, dtype=float)
+    if t.size < 2:
+        raise RuntimeError(f"the dynamic run recorded no history ({res.status}: {res.reason})")
+    q, v = np.asarray(h.q, dtype=float), np.asarray(h.v, dtype=float)
+    model, rc = built.model, built.rc
+    onsets = [(float(e.time), int(e.index), float(e.velocity)) for e in res.events if e.kind == "onset"]
+    releases = [float(e.time) for e in res.events if e.kind == "release"]
+    run = Run(built, res, t, q, v, np.asarray(h.kinetic_energy, dtype=float), np.zeros(t.size), np.zeros(t.size),
+              max(releases) if releases else math.nan,
+              float(res.time) if res.status == "settled" else math.nan, onsets)
+    obj = role(rc, "object")
+    stroke_joint = role(rc, "stroke_joint")
+    nc = len(model.contact_names)
+    for i in range(t.size):
+        reps = _core.contact_reports(model, t[i], q[i], v[i], run.onset_at(t[i], nc))
+        run.hold_force[i] = sum(r.normal_force for r in reps
+                                if obj in (rc.shapes[rc.contacts[r.name].circle].body,
+                                           rc.shapes[rc.contacts[r.name].segment].body))
+        if stroke_joint:
+            j = rc.joints[stroke_joint]
+            run.stroke[i] = j.from_kernel(float(np.asarray(_core.joint_coordinates(model, q[i]))[
+                model.joint_index(stroke_joint)]))
+    return run
+
+
+def frame_times(t_end: float, frames: int, tau: float = WARP_TIME_S) -> np.ndarray:
+    """`frames` times from 0 to t_end, uniform in log(1 + t / tau)."""
+    if frames < 2:
+        raise ValueError("an animation needs at least 2 frames")
+    u = np.linspace(0.0, math.log1p(t_end / tau), frames)
+    out = tau * np.expm1(u)
+    out[-1] = t_end
+    return out
+
+
+def _state_at(run: Run, t: float):
+    """q, v at time t (linear between recorded steps; q's angles are continuous)."""
+    k = int(np.clip(np.searchsorted(run.t, t), 1, run.t.size - 1))
+    t0, t1 = run.t[k - 1], run.t[k]
+    w = 0.0 if t1 <= t0 else float(np.clip((t - t0) / (t1 - t0), 0.0, 1.0))
+    return (1 - w) * run.q[k - 1] + w * run.q[k], (1 - w) * run.v[k - 1] + w * run.v[k]
+
+
+def _bounds(run: Run, times: Sequence[float]) -> tuple:
+    """Fixed drawing limits (mm) covering every body outline and shape over the frames."""
+    from .sheets import configuration_extent
+
+    boxes = [configuration_extent(run.built, _state_at(run, t)[0]) for t in times[:: max(1, len(times) // 20)]]
+    boxes.append(configuration_extent(run.built, run.q[-1]))
+    b = np.array(boxes)
+    return b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max()
+
+
+def draw_frame(axes: Dict[str, object], run: Run, t: float, limits, force_scale_mm_per_N: float) -> None:
+    from .sheets import draw_state
+
+    q, v = _state_at(run, t)
+    ax = axes["scene"]
+    ax.clear()
+    nc = len(run.built.model.contact_names)
+    draw_state(ax, run.built, q, t=t, v=v, onset=run.onset_at(t, nc), force_scale_mm_per_N=force_scale_mm_per_N,
+               limits=limits, label_forces=True)
+    phase = "placement (holds on)" if not t >= run.release_time else "released"
+    if math.isfinite(run.settle_time) and t >= run.settle_time:
+        phase = "settled"
+    ax.set_title(f"t = {t:7.4f} s   {phase}", fontsize=9, family="monospace")
+    for key in ("F_hold", "stroke", "ke"):
+        axes["cursor_" + key].set_xdata([max(t, 1e-6)] * 2)  # log time axis
+
+
+def animate(built, out, frames: int = DEFAULT_FRAMES, fps: int = DEFAULT_FPS, size_px=(960, 540),
+            dpi: int = 100, run: Optional[Run] = None, force_scale_mm_per_N: float = 0.5) -> Run:
+    """Write the animation of the dynamic run to `out` (.gif or .mp4); returns the run."""
+    writer_name = check_writer(out)
+    if frames < 2 or fps < 1:
+        raise ValueError("--frames must be >= 2 and --fps >= 1")
+    w, h = int(size_px[0]), int(size_px[1])
+    if w < 200 or h < 150:
+        raise ValueError("--size must be at least 200x150 pixels")
+    run = run or run_with_history(built)
+    t_end = float(run.t[-1])
+    times = frame_times(t_end, frames)
+    limits = _bounds(run, times)
+    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    gs = fig.add_gridspec(3, 2, width_ratios=[1.25, 1.0], hspace=0.15, left=0.06, right=0.98, top=0.92,
+                          bottom=0.1, wspace=0.22)
+    axes: Dict[str, object] = {"scene": fig.add_subplot(gs[:, 0])}
+    trace_specs = [("F_hold", run.hold_force, "F_hold [N]"),
+                   ("stroke", 1e3 * run.stroke, "cylinder [mm]"),
+                   ("ke", np.maximum(run.kinetic_energy, 1e-16), "kinetic energy [J]")]
+    share = None
+    for row, (key, y, label) in enumerate(trace_specs):
+        a = fig.add_subplot(gs[row, 1], sharex=share)
+        share = share or a
+        a.plot(np.maximum(run.t, 1e-6), y, lw=1.0, color="#1f77b4")
+        a.set_xscale("log")  # matches the frame spacing: the fast part gets room
+        a.xaxis.set_minor_locator(NullLocator())  # fewer ticks: every frame redraws them
+        if key == "ke":
+            a.set_yscale("log")
+            a.yaxis.set_major_locator(LogLocator(numticks=5))
+            a.yaxis.set_minor_locator(NullLocator())
+        a.set_ylabel(label, fontsize=7)
+        a.tick_params(labelsize=6)
+        a.grid(alpha=0.3)
+        for tt, name, col in ((run.release_time, "release", "#2ca02c"), (run.settle_time, "settled", "#9467bd")):
+            if math.isfinite(tt):
+                a.axvline(tt, color=col, ls="--", lw=0.9)
+                if row == 0:
+                    a.text(tt, 1.02, name, transform=a.get_xaxis_transform(), fontsize=6, color=col,
+                           ha="right" if name == "settled" else "center")
+        axes["cursor_" + key] = a.axvline(max(times[0], 1e-6), color="#d62728", lw=1.0)
+        if row < 2:
+            a.tick_params(labelbottom=False)
+        else:
+            a.set_xlabel("simulated time [s] (log)", fontsize=7)
+    share.set_xlim(max(run.t[1], 1e-6), t_end * 1.05)
+    fig.suptitle(f"{built.rc.name}: dynamic run, {run.result.status} at {t_end:.3f} s; "
+                 f"arrows = contact forces on the object ({force_scale_mm_per_N:g} mm/N)", fontsize=8)
+
+    writer = animation.PillowWriter(fps=fps) if writer_name == "pillow" else animation.FFMpegWriter(fps=fps)
+    with writer.saving(fig, str(out), dpi):  # one draw per frame (FuncAnimation.save draws twice)
+        for k, t in enumerate(times):
+            draw_frame(axes, run, float(t), limits, force_scale_mm_per_N)
+            writer.grab_frame()
+    plt.close(fig)
+    return run
+
+
+def save_frame(run: Run, t: float, path, size_px=(960, 540), dpi: int = 100,
+               force_scale_mm_per_N: float = 0.5) -> None:
+    """One frame of the animation as a PNG (the scene only)."""
+    from .sheets import draw_state
+
+    q, v = _state_at(run, t)
+    fig, ax = plt.subplots(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
+    nc = len(run.built.model.contact_names)
+    draw_state(ax, run.built, q, t=t, v=v, onset=run.onset_at(t, nc), force_scale_mm_per_N=force_scale_mm_per_N,
+               limits=_bounds(run, [t]), label_forces=True)
+    ax.set_title(f"{run.built.rc.name}, dynamic run at t = {t:.3f} s "
+                 f"(arrows: contact forces on the object, {force_scale_mm_per_N:g} mm/N)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)

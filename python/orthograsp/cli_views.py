@@ -1,0 +1,123 @@
+"""Command-line parts for what a designer looks at: `animate`, `rom` and `show --result`.
+
+Kept apart from cli.py's core commands; heavy modules (matplotlib, solvers) are imported
+only when a command runs."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+__all__ = ["add_commands", "add_show_result", "show_result"]
+
+
+def _size(text: str):
+    from .cli import CliError
+
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise CliError(f"--size {text!r}: expected WIDTHxHEIGHT in pixels, e.g. 960x540") from None
+    return w, h
+
+
+def add_commands(sub) -> None:
+    a = sub.add_parser("animate", help="animate a concept's dynamic run (placement start to settled) as GIF/MP4")
+    a.add_argument("concept")
+    a.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
+    a.add_argument("--out", default="grasp.gif", help="grasp.gif (Pillow) or grasp.mp4 (needs ffmpeg)")
+    a.add_argument("--frames", type=int, default=None, help="number of frames (default 100: 10 s at 10 fps)")
+    a.add_argument("--fps", type=int, default=None, help="frames per second (default 10)")
+    a.add_argument("--size", default="960x540", help="frame size in pixels, WIDTHxHEIGHT (default 960x540)")
+    a.add_argument("--force-scale", type=float, default=0.5, help="arrow length, mm per N (default 0.5)")
+    a.set_defaults(handler=_cmd_animate)
+
+    r = sub.add_parser("rom", help="range of motion: close the hand without object over the whole stroke")
+    r.add_argument("concept")
+    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
+    r.add_argument("--out", default="rom", help="output directory (default rom)")
+    r.add_argument("--step", type=float, default=None, help="stroke step in mm (default: the concept's, or 0.5)")
+    r.set_defaults(handler=_cmd_rom)
+
+
+def add_show_result(show_parser) -> None:
+    show_parser.add_argument("--result", metavar="CASE.json",
+                             help="draw this solved case alone (a study's cases/*.json or `solve --json` output)")
+
+
+def _cmd_animate(args) -> int:
+    from .animate import DEFAULT_FPS, DEFAULT_FRAMES, WriterUnavailable, animate, check_writer
+    from .cli import CliError, parse_sets
+    from .concepts import build, load_concept
+
+    try:
+        check_writer(args.out)  # before any solving
+    except WriterUnavailable as exc:
+        raise CliError(str(exc)) from None
+    fps = args.fps or DEFAULT_FPS
+    frames = args.frames or (DEFAULT_FRAMES if args.fps is None else 10 * fps)
+    if frames < 2 or fps < 1:
+        raise CliError("--frames must be >= 2 and --fps >= 1")
+    size = _size(args.size)
+    if size[0] < 200 or size[1] < 150:
+        raise CliError("--size must be at least 200x150 pixels")
+    built = build(load_concept(args.concept, parse_sets(args.set)), "dynamic")
+    run = animate(built, args.out, frames=frames, fps=fps, size_px=size, force_scale_mm_per_N=args.force_scale)
+    print(f"dynamic run: {run.result.status} at t = {float(run.t[-1]):.4f} s ({run.t.size} steps); "
+          f"hold release {run.release_time:.3f} s")
+    print(f"written: {args.out} ({frames} frames, {fps} fps, {frames / fps:.1f} s, {size[0]}x{size[1]} px)")
+    return 0 if run.result.status == "settled" else 1
+
+
+def _cmd_rom(args) -> int:
+    from .cli import parse_sets
+    from .concepts import load_concept
+    from .rom import range_of_motion, write_rom
+
+    concept = load_concept(args.concept, parse_sets(args.set))
+    rom = range_of_motion(concept, step_mm=args.step)
+    files = write_rom(rom, Path(args.out))
+    lo, hi = rom.stroke_mm[0], rom.stroke_mm[-1]
+    print(f"range of motion: stroke {lo:.2f} .. {hi:.2f} mm ({len(rom.stroke_mm)} states), rest at "
+          f"{rom.rest_stroke_mm:.2f} mm")
+    for j, (a, b) in rom.angle_ranges_deg().items():
+        print(f"  {j}: {a:.2f} .. {b:.2f} deg")
+    for e in rom.events:
+        print(f"  - {e}")
+    print("written: " + ", ".join(str(f) for f in files))
+    return 0
+
+
+def show_result(args) -> int:
+    """`orthograsp show CONCEPT --result CASE.json`: one solved case drawn alone."""
+    from .cli import CliError, parse_sets
+    from .concepts import build, load_concept
+    from .sheets import save_state
+
+    p = Path(args.result)
+    try:
+        data = json.loads(p.read_text())
+    except json.JSONDecodeError as exc:
+        raise CliError(f"--result {p}: not JSON ({exc})") from None
+    if not isinstance(data, dict) or data.get("q") is None:
+        raise CliError(f"--result {p}: no state 'q' in the file (write one with `orthograsp solve --json` or a study)")
+    kind = data.get("model", "static")
+    if kind not in ("static", "dynamic"):
+        raise CliError(f"--result {p}: model '{kind}' is not static or dynamic")
+    params = {k: float(v) for k, v in (data.get("parameters") or {}).items()}
+    params.update(parse_sets(args.set))
+    concept = load_concept(args.concept, params)
+    built = build(concept, kind)
+    import numpy as np
+
+    q = np.asarray(data["q"], dtype=float)
+    if q.shape != (built.model.num_coordinates,) or not np.all(np.isfinite(q)):
+        raise CliError(f"--result {p}: q has {q.size} values, the concept's {kind} model has "
+                       f"{built.model.num_coordinates} coordinates")
+    t = data.get("final_time_s") or 1e9
+    fh = data.get("F_hold_N")
+    title = (f"{concept.name} ({data.get('series', kind)}): {data.get('status', '?')}"
+             + (f", F_hold = {fh:.2f} N" if isinstance(fh, (int, float)) and math.isfinite(fh) else ""))
+    save_state(built, q, args.out, title=title, t=float(t), interfaces=data.get("interfaces"))
+    print(f"written: {args.out}")
+    return 0
