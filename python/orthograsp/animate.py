@@ -34,7 +34,7 @@ from . import _core  # noqa: E402
 from .roles import role  # noqa: E402
 
 __all__ = ["WriterUnavailable", "check_writer", "Run", "run_with_history", "frame_times", "animate",
-           "draw_frame", "DEFAULT_FRAMES", "DEFAULT_FPS"]
+           "draw_frame", "save_frame", "DEFAULT_FRAMES", "DEFAULT_FPS"]
 
 DEFAULT_FPS = 10
 DEFAULT_FRAMES = 100  # 10 s at 10 frames/s
@@ -166,16 +166,9 @@ def draw_frame(axes: Dict[str, object], run: Run, t: float, limits, force_scale_
         axes["cursor_" + key].set_xdata([max(t, 1e-6)] * 2)  # log time axis
 
 
-def animate(built, out, frames: int = DEFAULT_FRAMES, fps: int = DEFAULT_FPS, size_px=(960, 540),
-            dpi: int = 100, run: Optional[Run] = None, force_scale_mm_per_N: float = 0.5) -> Run:
-    """Write the animation of the dynamic run to `out` (.gif or .mp4); returns the run."""
-    writer_name = check_writer(out)
-    if frames < 2 or fps < 1:
-        raise ValueError("--frames must be >= 2 and --fps >= 1")
+def _figure(run: Run, built, frames: int, size_px, dpi: int, force_scale_mm_per_N: float):
+    """The animation's figure: scene on the left, the three traces on the right."""
     w, h = int(size_px[0]), int(size_px[1])
-    if w < 200 or h < 150:
-        raise ValueError("--size must be at least 200x150 pixels")
-    run = run or run_with_history(built)
     t_end = float(run.t[-1])
     times = frame_times(t_end, frames)
     limits = _bounds(run, times)
@@ -214,10 +207,22 @@ def animate(built, out, frames: int = DEFAULT_FRAMES, fps: int = DEFAULT_FPS, si
     share.set_xlim(max(run.t[1], 1e-6), t_end * 1.05)
     fig.suptitle(f"{built.rc.name}: dynamic run, {run.result.status} at {t_end:.3f} s; "
                  f"arrows = contact forces on the object ({force_scale_mm_per_N:g} mm/N)", fontsize=8)
+    return fig, axes, times, limits
 
+
+def animate(built, out, frames: int = DEFAULT_FRAMES, fps: int = DEFAULT_FPS, size_px=(960, 540),
+            dpi: int = 100, run: Optional[Run] = None, force_scale_mm_per_N: float = 0.5) -> Run:
+    """Write the animation of the dynamic run to `out` (.gif or .mp4); returns the run."""
+    writer_name = check_writer(out)
+    if frames < 2 or fps < 1:
+        raise ValueError("--frames must be >= 2 and --fps >= 1")
+    if size_px[0] < 200 or size_px[1] < 150:
+        raise ValueError("--size must be at least 200x150 pixels")
+    run = run or run_with_history(built)
+    fig, axes, times, limits = _figure(run, built, frames, size_px, dpi, force_scale_mm_per_N)
     writer = animation.PillowWriter(fps=fps) if writer_name == "pillow" else animation.FFMpegWriter(fps=fps)
     with writer.saving(fig, str(out), dpi):  # one draw per frame (FuncAnimation.save draws twice)
-        for k, t in enumerate(times):
+        for t in times:
             draw_frame(axes, run, float(t), limits, force_scale_mm_per_N)
             writer.grab_frame()
     plt.close(fig)
@@ -226,16 +231,8 @@ def animate(built, out, frames: int = DEFAULT_FRAMES, fps: int = DEFAULT_FPS, si
 
 def save_frame(run: Run, t: float, path, size_px=(960, 540), dpi: int = 100,
                force_scale_mm_per_N: float = 0.5) -> None:
-    """One frame of the animation as a PNG (the scene only)."""
-    from .sheets import draw_state
-
-    q, v = _state_at(run, t)
-    fig, ax = plt.subplots(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
-    nc = len(run.built.model.contact_names)
-    draw_state(ax, run.built, q, t=t, v=v, onset=run.onset_at(t, nc), force_scale_mm_per_N=force_scale_mm_per_N,
-               limits=_bounds(run, [t]), label_forces=True)
-    ax.set_title(f"{run.built.rc.name}, dynamic run at t = {t:.3f} s "
-                 f"(arrows: contact forces on the object, {force_scale_mm_per_N:g} mm/N)", fontsize=9)
-    fig.tight_layout()
+    """The animation's frame at simulated time t as a PNG."""
+    fig, axes, times, limits = _figure(run, run.built, DEFAULT_FRAMES, size_px, dpi, force_scale_mm_per_N)
+    draw_frame(axes, run, float(t), limits, force_scale_mm_per_N)
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
