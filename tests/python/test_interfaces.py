@@ -151,3 +151,17 @@ def _toml(v):
     if isinstance(v, list):
         return "[" + ", ".join(str(x) for x in v) + "]"
     return str(v)
+
+
+def test_multipliers_at_another_minimum_come_from_a_warm_solve(static_case):
+    """When the case's state is not the solver result's own (another minimum selected), the
+    multipliers come from a static solve started there, which must stay there."""
+    from types import SimpleNamespace
+
+    from orthograsp.interfaces import result_multipliers
+    built, res = static_case
+    lam_direct = np.asarray(_core.StaticSolver(built.model, _static_opts(built)).solve(res.q).lam)
+    other = SimpleNamespace(q=res.q + 1e-3, lam=np.zeros_like(lam_direct))
+    lam = result_multipliers(built, other, res.q)
+    assert lam is not None
+    assert np.max(np.abs(lam - lam_direct)) <= 1e-6 * np.max(np.abs(lam_direct))
