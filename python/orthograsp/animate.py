@@ -87,7 +87,10 @@ class Run:
 
 def run_with_history(built) -> Run:
     """Solve the dynamic model of a built concept, recording every integrator step."""
-    from .solve import dynamic_options  # late: the engine owns the solver options
+    try:  # late: the engine owns the solver options
+        from .engine import dynamic_options
+    except ImportError:
+        from .solve import dynamic_options
 
     if built.kind != "dynamic":
         raise ValueError("animate needs the dynamic model (build(concept, 'dynamic'))")

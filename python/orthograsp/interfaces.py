@@ -172,7 +172,10 @@ def result_multipliers(built, solver_result, q: np.ndarray) -> Optional[np.ndarr
         return lam
     if built.kind != "static":
         return None
-    from .solve import static_options  # late: solve imports this module
+    try:  # late: the solve layer imports this module
+        from .engine import static_options
+    except ImportError:
+        from .solve import static_options
 
     opts = static_options(built)
     opts.stiffness_stages = []
