@@ -39,7 +39,7 @@ from .concepts.builder import build_model, start_state
 from .roles import role
 
 __all__ = ["RomSettings", "RangeOfMotion", "rom_settings", "free_hand", "range_of_motion", "write_rom",
-           "transmission_angle_deg", "solve_at_stroke"]
+           "transmission_angle_deg"]
 
 _FIELDS = ("tips", "transmission", "min_transmission_deg", "step_mm")
 NEWTON_TOLERANCE = 1e-12  # relative residual
@@ -211,7 +211,7 @@ class _Free:
         self.kind = "static"
 
 
-def _violations(rc, model, q, settings) -> List[Tuple[str, float]]:
+def _violations(rc, model, q) -> List[Tuple[str, float]]:
     """(description, how far inside: < 0 violated) for every limit and inequality."""
     out = []
     jc = np.asarray(_core.joint_coordinates(model, q))
@@ -237,10 +237,6 @@ def _violations(rc, model, q, settings) -> List[Tuple[str, float]]:
     return out
 
 
-def solve_at_stroke(path: _Path, q, s: float, lam, mu):
-    return path.solve(q, s, lam, mu)
-
-
 def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
     """The quasi-static closing path of the concept's hand without object (static model)."""
     rc0 = concept.resolve("static")
@@ -250,7 +246,8 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
         raise ValueError("the stroke step must be > 0")
     stroke_joint = role(rc0, "stroke_joint")
     if not stroke_joint or stroke_joint not in rc0.joints or rc0.joints[stroke_joint].type != "prismatic":
-        raise ConceptError(concept.source, "metrics.cylinder_joint", "rom needs a prismatic stroke joint")
+        where = "roles.stroke_joint" if getattr(rc0, "roles", None) is not None else "metrics.cylinder_joint"
+        raise ConceptError(concept.source, where, "rom needs a prismatic stroke joint")
     rc = free_hand(rc0)
     model = build_model(rc)
     q0 = start_state(rc, model)
@@ -279,7 +276,7 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
             except RuntimeError as exc:
                 events.append(f"no equilibrium beyond stroke {1e3 * s:.3f} mm ({exc})")
                 break
-            bad = [(d, x) for d, x in _violations(rc, model, qn, settings) if x < 0]
+            bad = [(d, x) for d, x in _violations(rc, model, qn) if x < 0]
             if bad:
                 # bisect to the first crossing between s and s_next
                 a, b = s, s_next
@@ -289,13 +286,13 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
                         break
                     c = 0.5 * (a + b)
                     qc, lc, mc, _ = path.solve(qa, c, la, ma)
-                    if any(x < 0 for _, x in _violations(rc, model, qc, settings)):
+                    if any(x < 0 for _, x in _violations(rc, model, qc)):
                         b = c
                     else:
                         a, qa, la, ma = c, qc, lc, mc
                 states.append((a, qa, la, ma))
                 crossing = min(bad, key=lambda dx: dx[1])[0]
-                names = sorted({d for d, x in _violations(rc, model, path.solve(qa, b, la, ma)[0], settings)
+                names = sorted({d for d, x in _violations(rc, model, path.solve(qa, b, la, ma)[0])
                                 if x < 0}) or [crossing]
                 events.append(f"{'; '.join(names)} at stroke {1e3 * a:.4f} mm (closing)" if direction > 0 else
                               f"{'; '.join(names)} at stroke {1e3 * a:.4f} mm (opening)")
@@ -328,7 +325,8 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
             rom.transmission_deg[name].append(a)
             if a < settings.min_transmission_deg and name not in lost:
                 lost[name] = (1e3 * s, a)
-        # grad V = grad V_springs - F grad s: the force holding s alone is F - mu (sign of the joint)
+        # grad V = grad V_springs - F grad s (the actuator acting along the stroke joint): the force
+        # holding s against the springs alone is F - mu (mu in the joint's kernel coordinate)
         f_act = act.force if act is not None else 0.0
         rom.required_force_N.append(f_act - j.sign * m_ if act is not None else -j.sign * m_)
     for name, (s, a) in lost.items():
