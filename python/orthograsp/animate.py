@@ -87,14 +87,11 @@ class Run:
 
 def run_with_history(built) -> Run:
     """Solve the dynamic model of a built concept, recording every integrator step."""
-    try:  # late: the engine owns the solver options
-        from .engine import dynamic_options
-    except ImportError:
-        from .solve import dynamic_options
+    from .interfaces import _solver_options
 
     if built.kind != "dynamic":
         raise ValueError("animate needs the dynamic model (build(concept, 'dynamic'))")
-    opts = dynamic_options(built)
+    opts = _solver_options("dynamic", built)
     opts.record_history = True
     opts.history_every = 1
     res = _core.DynamicSolver(built.model, opts).solve(built.q0)

@@ -31,7 +31,8 @@ import numpy as np
 from . import _core
 
 __all__ = ["Interface", "InterfaceForce", "read_interfaces", "interface_forces", "interface_columns",
-           "interface_column_names", "result_multipliers", "body_force_balance"]
+           "interface_column_names", "result_multipliers", "static_multipliers", "body_force_balance",
+           "case_interfaces", "interfaces_json"]
 
 _FIELDS = ("joint", "skin_body", "axis", "outward")
 
@@ -162,27 +163,34 @@ def interface_columns(forces: Optional[Mapping[str, InterfaceForce]], rc=None) -
     return out
 
 
+def _solver_options(kind: str, built):
+    try:  # late: the solve layer imports this module
+        from . import engine as layer
+    except ImportError:
+        from . import solve as layer
+    return getattr(layer, f"{kind}_options")(built)
+
+
+def static_multipliers(built, q: np.ndarray) -> Optional[np.ndarray]:
+    """The multipliers of the static model at the equilibrium q: a static solve started
+    at q (no stiffness continuation), whose state must stay at q (else None)."""
+    opts = _solver_options("static", built)
+    opts.stiffness_stages = []
+    again = _core.StaticSolver(built.model, opts).solve(np.asarray(q, dtype=float))
+    if again.status != "converged" or np.max(np.abs(np.asarray(again.q) - q)) > 1e-9:
+        return None
+    return np.asarray(again.lam)
+
+
 def result_multipliers(built, solver_result, q: np.ndarray) -> Optional[np.ndarray]:
     """The multipliers at q: the solver result's own when its state is q; otherwise (the
-    caller selected another minimum) a warm static solve from q, whose state must stay at q."""
+    caller selected another minimum) those of a static solve from q."""
     q = np.asarray(q, dtype=float)
     rq = np.asarray(getattr(solver_result, "q", np.zeros(0)))
     lam = np.asarray(getattr(solver_result, "lam", np.zeros(0)))
     if rq.shape == q.shape and lam.size == built.model.num_constraints and np.array_equal(rq, q):
         return lam
-    if built.kind != "static":
-        return None
-    try:  # late: the solve layer imports this module
-        from .engine import static_options
-    except ImportError:
-        from .solve import static_options
-
-    opts = static_options(built)
-    opts.stiffness_stages = []
-    again = _core.StaticSolver(built.model, opts).solve(q)
-    if again.status != "converged" or np.max(np.abs(np.asarray(again.q) - q)) > 1e-9:
-        return None
-    return np.asarray(again.lam)
+    return static_multipliers(built, q) if built.kind == "static" else None
 
 
 def body_force_balance(rc, model, q: np.ndarray, lam: np.ndarray, body: str, t: float = math.inf,

@@ -92,10 +92,13 @@ def rom_settings(concept, rc) -> RomSettings:
 
 
 def free_hand(rc):
-    """The resolved concept without contacts (and contact-gap inequalities): the hand
-    and the orthosis alone. The object body stays, fixed by the caller."""
-    return dataclasses.replace(rc, contacts={}, inequalities={k: v for k, v in rc.inequalities.items()
-                                                               if v.type != "contact_gap"})
+    """The resolved concept without contacts (and contact-gap inequalities, and grasp
+    groups naming contacts): the hand and the orthosis alone. The object body stays,
+    fixed by the caller."""
+    changes = {"contacts": {}, "inequalities": {k: v for k, v in rc.inequalities.items() if v.type != "contact_gap"}}
+    if getattr(rc, "grasp", None) is not None and dataclasses.is_dataclass(rc.grasp):
+        changes["grasp"] = dataclasses.replace(rc.grasp, groups={})
+    return dataclasses.replace(rc, **changes)
 
 
 def transmission_angle_deg(model, q, refs: Sequence[str]) -> float:

@@ -7,8 +7,18 @@ import pytest
 
 from orthograsp import _core
 from orthograsp.concepts import ConceptError, build, exemplary, load_concept
-from orthograsp.interfaces import body_force_balance, interface_forces
-from orthograsp.solve import dynamic_options, solve_dynamic, solve_static
+from orthograsp.interfaces import _solver_options, body_force_balance, interface_forces, static_multipliers
+
+try:  # the engine's one entry point, or the solve module before it
+    from orthograsp.engine import evaluate
+
+    def solve_static(built):
+        return evaluate(built, "static")
+
+    def solve_dynamic(built):
+        return evaluate(built, "dynamic")
+except ImportError:
+    from orthograsp.solve import solve_dynamic, solve_static
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +30,7 @@ def static_case():
 @pytest.fixture(scope="module")
 def dynamic_case():
     built = build(exemplary(), "dynamic")
-    raw = _core.DynamicSolver(built.model, dynamic_options(built)).solve(built.q0)
+    raw = _core.DynamicSolver(built.model, _solver_options("dynamic", built)).solve(built.q0)
     return built, raw
 
 
@@ -44,9 +54,8 @@ def test_exemplary_declares_C_Q_H():
 def test_static_interfaces_are_the_joint_reactions(static_case):
     built, res = static_case
     model, q = built.model, res.q
-    raw = _core.StaticSolver(built.model, _static_opts(built)).solve(q)  # multipliers at the selected state
-    lam = np.asarray(raw.lam)
-    assert np.max(np.abs(np.asarray(raw.q) - q)) < 1e-9
+    lam = static_multipliers(built, q)  # a static solve started at the selected state, which stays there
+    assert lam is not None
     for name, body, sign in (("C", "PP", -1.0), ("Q", "IP", +1.0)):
         # C: PP is body a (reaction on a = minus the reaction on b); Q: IP is body b
         r = sign * np.asarray(_core.joint_reaction(model, q, lam, name))[:2]
@@ -67,19 +76,12 @@ def test_static_interfaces_are_the_joint_reactions(static_case):
         assert j[f"{name}_shear_N"] == res.interfaces[name].shear_N
 
 
-def _static_opts(built):
-    from orthograsp.solve import static_options
-    opts = static_options(built)
-    opts.stiffness_stages = []
-    return opts
-
-
 @pytest.mark.parametrize("body,joint", [("PP", "C"), ("IP", "Q")])
 def test_static_phalanx_free_body_balances(static_case, body, joint):
     """Newton on the phalanx: the reported interface force + the other joints' reactions +
     the object's contact forces sum to zero."""
     built, res = static_case
-    lam = np.asarray(_core.StaticSolver(built.model, _static_opts(built)).solve(res.q).lam)
+    lam = static_multipliers(built, res.q)
     total, scale = body_force_balance(built.rc, built.model, res.q, lam, body,
                                       replace={joint: res.interfaces[joint].force})
     assert scale > 10.0  # real forces act
@@ -160,7 +162,7 @@ def test_multipliers_at_another_minimum_come_from_a_warm_solve(static_case):
 
     from orthograsp.interfaces import result_multipliers
     built, res = static_case
-    lam_direct = np.asarray(_core.StaticSolver(built.model, _static_opts(built)).solve(res.q).lam)
+    lam_direct = static_multipliers(built, res.q)
     other = SimpleNamespace(q=res.q + 1e-3, lam=np.zeros_like(lam_direct))
     lam = result_multipliers(built, other, res.q)
     assert lam is not None
