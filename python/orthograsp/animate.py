@@ -1,7 +1,8 @@
 """An animation of the dynamic run: from the placement start until settled.
 
-Left: the bodies and the contact forces on the object (arrows, length proportional to the
-force). Right: time traces of F_hold, the stroke joint's length (the cylinder) and the
+Left: the bodies, the contact forces on the object (red arrows, length proportional to
+the force) and the forces on the skin at the declared fixations (green; multipliers of the
+equations of motion at the frame's state). Right: time traces of F_hold, the stroke joint's length (the cylinder) and the
 kinetic energy, with the hold release and the settle instant marked and a cursor at the
 frame's time.
 
@@ -34,7 +35,7 @@ from . import _core  # noqa: E402
 from .roles import role  # noqa: E402
 
 __all__ = ["WriterUnavailable", "check_writer", "Run", "run_with_history", "frame_times", "animate",
-           "draw_frame", "save_frame", "DEFAULT_FRAMES", "DEFAULT_FPS"]
+           "draw_frame", "save_frame", "multipliers_at", "DEFAULT_FRAMES", "DEFAULT_FPS"]
 
 DEFAULT_FPS = 10
 DEFAULT_FRAMES = 100  # 10 s at 10 frames/s
@@ -139,25 +140,53 @@ def _state_at(run: Run, t: float):
     return (1 - w) * run.q[k - 1] + w * run.q[k], (1 - w) * run.v[k - 1] + w * run.v[k]
 
 
-def _bounds(run: Run, times: Sequence[float]) -> tuple:
-    """Fixed drawing limits (mm) covering every body outline and shape over the frames."""
+def _bounds(run: Run, times: Sequence[float], force_scale_mm_per_N: float = 0.5) -> tuple:
+    """Fixed drawing limits (mm) covering every body outline and shape over the frames, and
+    the fixation arrows of the final (fully loaded) state."""
+    from .interfaces import interface_forces, interfaces_json
     from .sheets import configuration_extent
 
     boxes = [configuration_extent(run.built, _state_at(run, t)[0]) for t in times[:: max(1, len(times) // 20)]]
-    boxes.append(configuration_extent(run.built, run.q[-1]))
+    fixations = None
+    if getattr(run.built.rc, "interfaces", None) and np.asarray(run.result.lam).size == run.built.model.num_constraints:
+        fixations = interfaces_json(interface_forces(run.built.rc, run.built.model, run.q[-1],
+                                                     np.asarray(run.result.lam), float(run.t[-1]), skip_ramping=True))
+    boxes.append(configuration_extent(run.built, run.q[-1], interfaces=fixations,
+                                      force_scale_mm_per_N=force_scale_mm_per_N))
     b = np.array(boxes)
-    return b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max()
+    return b[:, 0].min() - 10.0, b[:, 1].max() + 10.0, b[:, 2].min(), b[:, 3].max()  # room for labels
+
+
+def multipliers_at(model, t: float, q, v, onset) -> np.ndarray:
+    """The multipliers of the equations of motion at (t, q, v): M a + Phi_q^T lambda = f,
+    Phi_q a = -gamma (the kernel's convention, as its dynamic result reports them)."""
+    f = np.asarray(_core.generalized_forces(model, t, q, v, onset))
+    J = np.asarray(_core.constraint_jacobian(model, q)).reshape(model.num_constraints, model.num_coordinates)
+    m = np.asarray(_core.mass_diagonal(model))
+    n, k = m.size, J.shape[0]
+    K = np.zeros((n + k, n + k))
+    K[:n, :n] = np.diag(m)
+    K[:n, n:] = J.T
+    K[n:, :n] = J
+    rhs = np.concatenate([f, -np.asarray(_core.constraint_gamma(model, q, v))])
+    return np.linalg.lstsq(K, rhs, rcond=None)[0][n:]
 
 
 def draw_frame(axes: Dict[str, object], run: Run, t: float, limits, force_scale_mm_per_N: float) -> None:
+    from .interfaces import interface_forces, interfaces_json
     from .sheets import draw_state
 
     q, v = _state_at(run, t)
     ax = axes["scene"]
     ax.clear()
-    nc = len(run.built.model.contact_names)
-    draw_state(ax, run.built, q, t=t, v=v, onset=run.onset_at(t, nc), force_scale_mm_per_N=force_scale_mm_per_N,
-               limits=limits, label_forces=True)
+    model = run.built.model
+    onset = run.onset_at(t, len(model.contact_names))
+    fixations = None
+    if getattr(run.built.rc, "interfaces", None):  # forces on the skin (not while an actuator on one ramps up)
+        fixations = interfaces_json(interface_forces(run.built.rc, model, q, multipliers_at(model, t, q, v, onset),
+                                                     t, skip_ramping=True))
+    draw_state(ax, run.built, q, t=t, v=v, onset=onset, force_scale_mm_per_N=force_scale_mm_per_N,
+               limits=limits, label_forces=True, interfaces=fixations)
     phase = "placement (holds on)" if not t >= run.release_time else "released"
     if math.isfinite(run.settle_time) and t >= run.settle_time:
         phase = "settled"
@@ -171,7 +200,7 @@ def _figure(run: Run, built, frames: int, size_px, dpi: int, force_scale_mm_per_
     w, h = int(size_px[0]), int(size_px[1])
     t_end = float(run.t[-1])
     times = frame_times(t_end, frames)
-    limits = _bounds(run, times)
+    limits = _bounds(run, times, force_scale_mm_per_N)
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     gs = fig.add_gridspec(3, 2, width_ratios=[1.25, 1.0], hspace=0.15, left=0.06, right=0.98, top=0.92,
                           bottom=0.1, wspace=0.22)
@@ -206,7 +235,8 @@ def _figure(run: Run, built, frames: int, size_px, dpi: int, force_scale_mm_per_
             a.set_xlabel("simulated time [s] (log)", fontsize=7)
     share.set_xlim(max(run.t[1], 1e-6), t_end * 1.05)
     fig.suptitle(f"{built.rc.name}: dynamic run, {run.result.status} at {t_end:.3f} s; "
-                 f"arrows = contact forces on the object ({force_scale_mm_per_N:g} mm/N)", fontsize=8)
+                 f"arrows ({force_scale_mm_per_N:g} mm/N): red = contact forces on the object, "
+                 f"green = forces on the skin at the fixations", fontsize=8)
     return fig, axes, times, limits
 
 

@@ -125,9 +125,12 @@ def _actuator_force_on(rc, model, q, t: float, name: str, point: str) -> np.ndar
     return a.force * (u if point == a.b else -u)
 
 
-def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.inf) -> Dict[str, InterfaceForce]:
+def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.inf,
+                     skip_ramping: bool = False) -> Dict[str, InterfaceForce]:
     """The force on the skin at every declared interface, at state q with multipliers lam
-    (the convention of the kernel's joint_reaction)."""
+    (the convention of the kernel's joint_reaction). An interface whose actuator is still
+    ramping up (dynamic model, t inside the ramp) raises ValueError, or is left out with
+    skip_ramping."""
     q = np.asarray(q, dtype=float)
     lam = np.asarray(lam, dtype=float)
     out = {}
@@ -135,8 +138,13 @@ def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.
         info = model.joint_info(it.joint)
         r = np.asarray(_core.joint_reaction(model, q, lam, it.joint))[:2]  # on body b
         f = r if info["body_b"] == it.skin_body else -r
-        for a in it.actuators:
-            f = f + _actuator_force_on(rc, model, q, t, a, it.skin_point)
+        try:
+            for a in it.actuators:
+                f = f + _actuator_force_on(rc, model, q, t, a, it.skin_point)
+        except ValueError:
+            if skip_ramping:
+                continue
+            raise
         rot = _rot(_angle(model, q, it.skin_body))
         axis = rot @ np.asarray(it.axis)
         inward = -(rot @ np.asarray(it.outward))

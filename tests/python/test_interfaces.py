@@ -167,3 +167,16 @@ def test_multipliers_at_another_minimum_come_from_a_warm_solve(static_case):
     lam = result_multipliers(built, other, res.q)
     assert lam is not None
     assert np.max(np.abs(lam - lam_direct)) <= 1e-6 * np.max(np.abs(lam_direct))
+
+
+def test_animation_multipliers_are_the_dynamic_results(dynamic_case):
+    """The animation's per-frame multipliers (equations of motion solved at a state) are
+    the dynamic result's own at its final state."""
+    from orthograsp.animate import multipliers_at
+    built, raw = dynamic_case
+    onset = np.zeros(len(built.model.contact_names))
+    for e in raw.events:
+        if e.kind == "onset":
+            onset[e.index] = e.velocity
+    lam = multipliers_at(built.model, float(raw.time), np.asarray(raw.q), np.asarray(raw.v), onset)
+    assert np.max(np.abs(lam - np.asarray(raw.lam))) <= 1e-9 * np.max(np.abs(np.asarray(raw.lam)))
