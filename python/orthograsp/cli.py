@@ -176,9 +176,10 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 def _kind(exc: Exception) -> str:
     from .concepts import ConceptError, GeometryError
+    from .run_store import RunStoreError
     from .solve import SolverUnavailable
 
-    if isinstance(exc, GeometryError):
+    if isinstance(exc, (GeometryError, RunStoreError)):
         return ""
     if isinstance(exc, ConceptError):
         return "concept error: "

@@ -27,6 +27,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .concepts import Concept, ConceptError, build, load_concept
+from .run_store import RunStore
 from .solve import CaseResult, compare_with_static, solve_dynamic, solve_static
 
 __all__ = ["COLUMNS", "Series", "study_plan", "run_study", "read_rows", "write_report", "format_table",
@@ -234,39 +235,25 @@ def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Seq
     base = concept or load_concept("exemplary")
     plan = study_plan(base, models)
     csv_path = out / "results.csv"
-    existing = read_rows(csv_path)
-    done = {_row_key(r) for r in existing}
+    store = RunStore(out, COLUMNS, key=_row_key).open()  # locked while we write; repairs a torn row / stray header
+    for note in store.repairs:
+        print(f"orthograsp: {csv_path}: {note}", file=sys.stderr)
+    done = set(store.done)
     todo = [c for c in plan if c.key not in done]
     bar = ProgressBar(len(plan), enabled=progress)
     bar.done = len(plan) - len(todo)
-    new_file = not csv_path.exists() or csv_path.stat().st_size == 0
-    if not new_file:
-        with csv_path.open("rb") as fh:  # a row cut off by an interruption is dropped and redone
-            data = fh.read()
-        if not data.endswith(b"\n"):
-            cut = data.rfind(b"\n")
-            with csv_path.open("wb") as fh:
-                fh.write(data[:cut + 1])
     write_lock, ref_lock = threading.Lock(), threading.Lock()
     references: Dict[Tuple, CaseResult] = {}
     # static first: their results are the references of the dynamic rows
     todo.sort(key=lambda c: 0 if c.series.model == "static" else 1)
-    with csv_path.open("a", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=COLUMNS)
-        if new_file:
-            writer.writeheader()
-            fh.flush()
-
+    with store:
         def finish(case: Case, res: CaseResult, ref: Optional[CaseResult]) -> None:
             row = _row_from(case, res)
             with write_lock:
                 tmp = out / "cases" / f"{case.slug}.json.tmp"
                 tmp.write_text(json.dumps(_case_json(case, res, ref), indent=1))
                 os.replace(tmp, out / "cases" / f"{case.slug}.json")
-                writer.writerow(row)
-                fh.flush()
-                os.fsync(fh.fileno())
-                existing.append(row)
+                store.append(row)  # one whole line, fsynced; after its case file
             if on_row:
                 on_row(row)
             bar.step(f"{case.series.name} L_T={row['L_T_mm']} D={row['D_obj_mm']}: {row['status']} "

@@ -1,0 +1,198 @@
+"""The results directory of a study or sweep: locked, journaled row by row, resumable.
+
+A run owns its directory while it writes: :class:`RunStore` takes an exclusive lock
+(``DIR/.orthograsp.lock``, an OS file lock that dies with the process, so a killed run
+leaves no stale lock). A second run into the same directory fails at once with
+:class:`RunDirectoryBusy` instead of writing every row twice.
+
+``results.csv`` is the journal. Each row is appended with one ``write`` of one complete
+line, then flushed and fsynced, so a kill leaves at most one torn last line (no trailing
+newline). On open, :meth:`RunStore.open` repairs what an interruption or a careless
+concatenation can leave behind, and says what it did:
+
+* a torn last line is dropped (its case is run again);
+* a stray copy of the header line is dropped;
+* a row whose key is already present is dropped (the first copy is kept).
+
+A first line that is not this run's header is not guessed at: it is an error naming the
+file (the directory holds results of something else).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import os
+import threading
+from pathlib import Path
+from typing import Callable, Dict, Hashable, List, Optional, Sequence
+
+import filelock
+
+__all__ = ["RunStore", "RunDirectoryBusy", "RunStoreError", "LOCK_NAME"]
+
+LOCK_NAME = ".orthograsp.lock"
+
+
+class RunStoreError(RuntimeError):
+    """The results file cannot be used (it belongs to another kind of run)."""
+
+
+class RunDirectoryBusy(RunStoreError):
+    """Another run holds the directory's lock."""
+
+
+Row = Dict[str, str]
+KeyFn = Callable[[Row], Hashable]
+
+
+class RunStore:
+    """An exclusive, resumable CSV journal of rows in ``directory/filename``.
+
+    >>> with RunStore(out, columns, key=lambda r: (r["a"], r["b"])) as store:
+    ...     todo = [c for c in cases if key_of(c) not in store.done]
+    ...     store.append(row)               # one complete line, fsynced
+    """
+
+    def __init__(self, directory: Path, columns: Sequence[str], key: KeyFn, filename: str = "results.csv"):
+        self.directory = Path(directory)
+        self.columns = list(columns)
+        self.key = key
+        self.path = self.directory / filename
+        self.repairs: List[str] = []  # what open() repaired, in words
+        self.rows: List[Row] = []  # the rows on file, in file order
+        self.done: Dict[Hashable, Row] = {}
+        self._lock = filelock.FileLock(str(self.directory / LOCK_NAME), timeout=0)
+        self._write_lock = threading.Lock()
+        self._fd: Optional[int] = None
+
+    # -- lifetime ----------------------------------------------------------------------
+    def __enter__(self) -> "RunStore":
+        if self._fd is None:
+            self.open()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def open(self) -> "RunStore":
+        self.directory.mkdir(parents=True, exist_ok=True)
+        try:
+            self._lock.acquire()
+        except filelock.Timeout:
+            raise RunDirectoryBusy(
+                f"{self.directory}: another orthograsp run is writing into this directory (lock "
+                f"{self.directory / LOCK_NAME} is held); wait for it to finish or choose another output "
+                "directory") from None
+        try:
+            self._load_and_repair()
+            self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+            if not self.rows and os.fstat(self._fd).st_size == 0:
+                self._write_line(self.columns)
+        except BaseException:
+            self.close()
+            raise
+        return self
+
+    def close(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+        if self._lock.is_locked:
+            self._lock.release()
+
+    # -- rows --------------------------------------------------------------------------
+    def append(self, row: Row) -> None:
+        """Append one row (thread-safe): one write of one whole line, then fsync."""
+        if self._fd is None:
+            raise RunStoreError(f"{self.path}: the store is not open")
+        unknown = set(row) - set(self.columns)
+        if unknown:
+            raise RunStoreError(f"{self.path}: row has columns not in the header: {', '.join(sorted(unknown))}")
+        values = [("" if row.get(c) is None else str(row.get(c))) for c in self.columns]
+        with self._write_lock:
+            k = self.key({c: v for c, v in zip(self.columns, values)})
+            if k in self.done:
+                raise RunStoreError(f"{self.path}: a row for {k!r} is already recorded")
+            self._write_line(values)
+            rec = dict(zip(self.columns, values))
+            self.rows.append(rec)
+            self.done[k] = rec
+
+    def _write_line(self, values: Sequence[str]) -> None:
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerow(values)
+        data = buf.getvalue().encode("utf-8")
+        written = 0
+        while written < len(data):  # regular files write all at once; loop for honesty
+            written += os.write(self._fd, data[written:])
+        os.fsync(self._fd)
+
+    # -- repair ------------------------------------------------------------------------
+    def _load_and_repair(self) -> None:
+        if not self.path.exists():
+            return
+        raw = self.path.read_bytes()
+        if not raw:
+            return
+        changed = False
+        if not raw.endswith(b"\n"):
+            cut = raw.rfind(b"\n")
+            self.repairs.append("dropped a torn last line (no trailing newline; its case runs again)")
+            raw = raw[:cut + 1]
+            changed = True
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError:
+            raise RunStoreError(f"{self.path}: not a UTF-8 CSV file; move it away or choose another output "
+                                "directory") from None
+        records = list(csv.reader(io.StringIO(text)))
+        if not records:
+            self._rewrite([])
+            return
+        if records[0] != self.columns:
+            raise RunStoreError(
+                f"{self.path}: its header ({', '.join(records[0])}) is not this run's ({', '.join(self.columns)}); "
+                "it holds other results: move it away or choose another output directory")
+        kept: List[List[str]] = [records[0]]
+        headers = malformed = duplicates = 0
+        for rec in records[1:]:
+            if rec == self.columns:
+                headers += 1
+                continue
+            if not rec:
+                continue
+            if len(rec) != len(self.columns):
+                malformed += 1
+                continue
+            row = dict(zip(self.columns, rec))
+            k = self.key(row)
+            if k in self.done:
+                duplicates += 1
+                continue
+            self.done[k] = row
+            self.rows.append(row)
+            kept.append(rec)
+        if headers:
+            self.repairs.append(f"dropped {headers} stray header line(s)")
+        if malformed:
+            self.repairs.append(f"dropped {malformed} line(s) with the wrong number of fields (their cases run again)")
+        if duplicates:
+            self.repairs.append(f"dropped {duplicates} duplicated row(s) (the first copy is kept)")
+        if changed or headers or malformed or duplicates:
+            self._rewrite(kept)
+
+    def _rewrite(self, records: List[List[str]]) -> None:
+        """Replace the file atomically (a kill during the repair leaves the old or the new file)."""
+        tmp = self.path.with_name(self.path.name + ".repair")
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerows(records)
+        with open(tmp, "w", encoding="utf-8", newline="") as fh:
+            fh.write(buf.getvalue())
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, self.path)
+        dir_fd = os.open(self.directory, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
