@@ -1,4 +1,4 @@
-"""The `orthograsp` command line: study, solve, show.
+"""The `orthograsp` command line: study, solve, show, sweep.
 
 Errors (bad file, unknown parameter, impossible geometry, solver failure) end with exit
 status 1 (2 for usage errors) and a one-line message on stderr; `--debug` shows the
@@ -58,6 +58,23 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
                         "'not the static grasp' flag")
+
+    g = sub.add_parser("sweep", help="solve a concept over a grid or a random sample of its parameters",
+                       description="Sweep any named parameters of a concept. Writes DIR/results.csv (row by row; "
+                                   "a re-run on DIR continues), DIR/results.parquet and DIR/sweep.json.")
+    g.add_argument("concept", help="concept file path or shipped concept name")
+    g.add_argument("--model", choices=("static", "dynamic"), default="static")
+    g.add_argument("--grid", action="extend", nargs="+", metavar="NAME=START:STOP:COUNT",
+                   help="COUNT values from START to STOP inclusive; several names give the cartesian product")
+    g.add_argument("--sample", type=int, metavar="N", help="N cases drawn uniformly in the --range box")
+    g.add_argument("--range", action="extend", nargs="+", metavar="NAME=LO:HI", dest="ranges")
+    g.add_argument("--seed", type=int, help="random seed of --sample (required with it)")
+    g.add_argument("--set", action="append", metavar="NAME=VALUE", help="fix a parameter (repeatable)")
+    g.add_argument("--out", required=True, help="output directory")
+    g.add_argument("--jobs", type=int, default=1, help="cases solved in parallel threads (default 1)")
+    g.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the cases on this Dask distributed scheduler (e.g. tcp://127.0.0.1:8786)")
+    g.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     w = sub.add_parser("show", help="draw a concept's assembled starting configuration")
     w.add_argument("concept")
@@ -147,6 +164,33 @@ def _json_default(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import parse_grid, parse_range, sweep
+
+    if args.grid and (args.sample is not None or args.ranges):
+        raise CliError("sweep: give either --grid or --sample/--range/--seed, not both")
+    if not args.grid and args.sample is None:
+        raise CliError("sweep: give --grid NAME=START:STOP:COUNT ... or --sample N --range NAME=LO:HI ... --seed S")
+    if args.sample is not None and args.seed is None:
+        raise CliError("sweep: --sample needs --seed S (the same seed gives the same cases)")
+    if args.ranges and args.sample is None:
+        raise CliError("sweep: --range goes with --sample N")
+    try:
+        grid = parse_grid(args.grid) if args.grid else None
+        ranges = parse_range(args.ranges or []) if args.sample is not None else None
+        df = sweep(args.concept, args.model, grid=grid, sample=args.sample, ranges=ranges, seed=args.seed,
+                   sets=parse_sets(args.set), out=Path(args.out), jobs=args.jobs, scheduler=args.scheduler,
+                   progress=not args.no_progress)
+    except ValueError as exc:
+        if type(exc) is not ValueError:
+            raise
+        raise CliError(str(exc)) from None
+    counts = df["status"].value_counts()
+    print(f"{len(df)} cases: " + ", ".join(f"{n} {s}" for s, n in counts.items()))
+    print(f"written: {args.out}/results.csv, results.parquet, sweep.json")
+    return 0
+
+
 def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
@@ -161,7 +205,7 @@ def _cmd_show(args) -> int:
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show}[args.command](args)
+        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show, "sweep": _cmd_sweep}[args.command](args)
     except KeyboardInterrupt:
         print("orthograsp: interrupted (a study re-run on the same --out continues)", file=sys.stderr)
         return 130

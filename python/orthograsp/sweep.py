@@ -1,0 +1,320 @@
+"""Sweeps: any named parameters of any concept, one solve per case, resumable.
+
+>>> import orthograsp
+>>> df = orthograsp.sweep("exemplary", model="static", grid={"L_T_mm": (40, 60, 3), "D_obj_mm": (60, 75, 2)},
+...                       out="results/sweep")                # a pandas DataFrame, one row per case
+
+(``orthograsp.sweep`` is this function; import the module's other names with
+``from orthograsp.sweep import ...``.)
+
+A plan is either a full grid (``NAME=START:STOP:COUNT``: COUNT evenly spaced values from
+START to STOP inclusive, the cartesian product over names) or a uniform random sample
+(``--sample N --range NAME=LO:HI ... --seed S``: numpy's ``default_rng(S)``, so a seed
+gives the same cases on every machine). ``--set NAME=V`` fixes other parameters.
+
+Writes, in DIR:
+  results.csv      the journal: one row per case as it finishes (``orthograsp.run_store``:
+                   locked while the sweep runs, resumable, no row lost or doubled);
+  results.parquet  the same rows in plan order, typed (written when the sweep ends);
+  sweep.json       what was swept (concept, model, cases, fixed parameters): a re-run on DIR
+                   continues only the same sweep.
+
+Row columns: the swept parameters, then ``model, status, success, reason`` and the metric
+columns of the study's CSV. Cases run in a local thread pool (the solvers release the GIL)
+or, with ``scheduler``, on an existing Dask distributed cluster (same rows).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import sys
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from .concepts import Concept, ConceptError, load_concept
+from .run_store import RunStore, RunStoreError
+
+__all__ = ["SweepPlan", "grid_plan", "sample_plan", "parse_grid", "parse_range", "evaluate_case", "sweep",
+           "STATE_COLUMNS", "METRIC_COLUMNS", "NUMERIC_METRICS", "read_results"]
+
+STATE_COLUMNS = ["model", "status", "success", "reason"]
+# Named as in the study's results.csv.
+METRIC_COLUMNS = ["F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio", "contacts", "cylinder_length_mm",
+                  "solve_time_s"]
+NUMERIC_METRICS = [c for c in METRIC_COLUMNS if c != "contacts"]
+MAX_CASES = 1_000_000
+
+
+# ---- plans ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SweepPlan:
+    names: Tuple[str, ...]
+    cases: Tuple[Tuple[float, ...], ...]
+    kind: str  # "grid" or "sample"
+
+    def values(self, i: int) -> Dict[str, float]:
+        return dict(zip(self.names, self.cases[i]))
+
+    def key(self, values: Sequence[float]) -> Tuple[float, ...]:
+        return tuple(float(v) for v in values)
+
+
+def grid_plan(grid: Mapping[str, Tuple[float, float, int]]) -> SweepPlan:
+    """The cartesian product of COUNT evenly spaced values START..STOP (inclusive) per name."""
+    if not grid:
+        raise ValueError("grid: give at least one NAME=START:STOP:COUNT")
+    axes = []
+    total = 1
+    for name, (start, stop, count) in grid.items():
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise ValueError(f"grid {name}: START and STOP must be finite")
+        if int(count) != count or count < 1:
+            raise ValueError(f"grid {name}: COUNT must be a whole number >= 1, got {count}")
+        if count == 1 and start != stop:
+            raise ValueError(f"grid {name}: COUNT 1 needs START == STOP")
+        total *= int(count)
+        if total > MAX_CASES:
+            raise ValueError(f"grid: more than {MAX_CASES} cases")
+        axes.append([float(v) for v in np.linspace(start, stop, int(count))])
+    combos: List[Tuple[float, ...]] = [()]
+    for ax in axes:
+        combos = [c + (v,) for c in combos for v in ax]
+    return SweepPlan(tuple(grid), tuple(combos), "grid")
+
+
+def sample_plan(n: int, ranges: Mapping[str, Tuple[float, float]], seed: int) -> SweepPlan:
+    """N cases drawn uniformly in the box of ranges with numpy's default_rng(seed)."""
+    if not ranges:
+        raise ValueError("sample: give at least one --range NAME=LO:HI")
+    if int(n) != n or n < 1 or n > MAX_CASES:
+        raise ValueError(f"sample: N must be a whole number in 1..{MAX_CASES}, got {n}")
+    if seed is None:
+        raise ValueError("sample: give --seed S (the same seed gives the same cases)")
+    for name, (lo, hi) in ranges.items():
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise ValueError(f"range {name}: need finite LO <= HI, got {lo}:{hi}")
+    rng = np.random.default_rng(int(seed))
+    lo = np.array([r[0] for r in ranges.values()])
+    hi = np.array([r[1] for r in ranges.values()])
+    pts = lo + (hi - lo) * rng.random((int(n), len(ranges)))
+    return SweepPlan(tuple(ranges), tuple(tuple(float(x) for x in p) for p in pts), "sample")
+
+
+def _numbers(text: str, what: str, count: int) -> List[float]:
+    parts = text.split(":")
+    if len(parts) != count:
+        raise ValueError(f"{what}: expected {count} numbers separated by ':'")
+    try:
+        return [float(p) for p in parts]
+    except ValueError:
+        raise ValueError(f"{what}: {text!r} has a value that is not a number") from None
+
+
+def _split(item: str, what: str, form: str) -> Tuple[str, str]:
+    if "=" not in item:
+        raise ValueError(f"{what} {item!r}: expected {form}")
+    name, rest = item.split("=", 1)
+    return name.strip(), rest.strip()
+
+
+def parse_grid(items: Iterable[str]) -> Dict[str, Tuple[float, float, int]]:
+    """['NAME=START:STOP:COUNT', ...] -> {name: (start, stop, count)}."""
+    out: Dict[str, Tuple[float, float, int]] = {}
+    for item in items:
+        name, rest = _split(item, "--grid", "NAME=START:STOP:COUNT")
+        if name in out:
+            raise ValueError(f"--grid {name}: given twice")
+        a, b, c = _numbers(rest, f"--grid {name}", 3)
+        if int(c) != c or c < 1:
+            raise ValueError(f"--grid {name}: COUNT must be a whole number >= 1, got {rest.split(':')[2]}")
+        out[name] = (a, b, int(c))
+    return out
+
+
+def parse_range(items: Iterable[str]) -> Dict[str, Tuple[float, float]]:
+    """['NAME=LO:HI', ...] -> {name: (lo, hi)}."""
+    out: Dict[str, Tuple[float, float]] = {}
+    for item in items:
+        name, rest = _split(item, "--range", "NAME=LO:HI")
+        if name in out:
+            raise ValueError(f"--range {name}: given twice")
+        lo, hi = _numbers(rest, f"--range {name}", 2)
+        out[name] = (lo, hi)
+    return out
+
+
+# ---- one case -----------------------------------------------------------------------------------
+def _cell(x: Any) -> str:
+    """A CSV cell: floats exactly (repr round-trips), non-finite and missing as empty."""
+    if x is None:
+        return ""
+    if isinstance(x, (bool, np.bool_)):
+        return "true" if x else "false"
+    if isinstance(x, (int, float, np.floating, np.integer)):
+        x = float(x)
+        return repr(x) if math.isfinite(x) else ""
+    return str(x)
+
+
+def _metric_cells(res) -> Dict[str, str]:
+    m = res.metrics
+    if m is None:
+        return {c: "" for c in METRIC_COLUMNS[:-1]} | {"solve_time_s": _cell(res.solve_time_s)}
+    return {"F_hold_N": _cell(m.F_hold_N), "F_hold_finger_N": _cell(m.F_hold_finger_N), "F_pull_N": _cell(m.F_pull_N),
+            "torque_ratio": _cell(m.torque_ratio), "contacts": "+".join(m.touching),
+            "cylinder_length_mm": _cell(m.cylinder_length_mm), "solve_time_s": _cell(res.solve_time_s)}
+
+
+def evaluate_case(concept: Concept, model: str, values: Mapping[str, float]) -> Dict[str, str]:
+    """Solve one case and return its row (module-level and pure, so a Dask worker can run it).
+
+    A parameter set the concept rejects (impossible geometry, a value out of range) gives an
+    honest row with status ``invalid`` and the reason; the sweep goes on."""
+    from .solve import solve_case
+
+    row = {n: _cell(v) for n, v in values.items()}
+    row["model"] = model
+    try:
+        res = solve_case(concept.with_overrides(dict(values)), model)
+    except ConceptError as exc:
+        return row | {"status": "invalid", "success": "false", "reason": " ".join(str(exc).split())}
+    row |= {"status": res.status, "success": _cell(bool(res.success)), "reason": " ".join(str(res.reason).split())}
+    row |= _metric_cells(res)
+    return row
+
+
+# ---- the sweep --------------------------------------------------------------------------------
+def _manifest(concept: Concept, model: str, plan: SweepPlan, sets: Mapping[str, float]) -> Dict[str, Any]:
+    digest = hashlib.sha256(json.dumps(concept.data, sort_keys=True, default=str).encode()).hexdigest()
+    return {"concept": concept.name, "concept_source": concept.source, "concept_sha256": digest, "model": model,
+            "plan": plan.kind, "parameters": list(plan.names), "set": dict(sorted(sets.items())),
+            "cases": [list(c) for c in plan.cases]}
+
+
+def _check_manifest(path: Path, manifest: Dict[str, Any]) -> None:
+    if path.exists():
+        try:
+            old = json.loads(path.read_text())
+        except (OSError, ValueError):
+            raise RunStoreError(f"{path}: unreadable; move the directory away or choose another") from None
+        diff = [k for k in manifest if old.get(k) != manifest[k]]
+        if diff:
+            raise RunStoreError(f"{path.parent}: holds another sweep (differs in: {', '.join(diff)}); choose "
+                                "another output directory or remove this one")
+        return
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(manifest, indent=1))
+    os.replace(tmp, path)
+
+
+def read_results(directory: Union[str, Path]) -> "pd.DataFrame":  # noqa: F821
+    """The typed rows of a sweep directory's results.csv (numbers as floats, success as bool)."""
+    import pandas as pd
+
+    df = pd.read_csv(Path(directory) / "results.csv", dtype=str, keep_default_na=False)
+    return _typed(df)
+
+
+def _typed(df):
+    import pandas as pd
+
+    for c in df.columns:
+        if c in STATE_COLUMNS or c == "contacts":
+            continue
+        df[c] = pd.to_numeric(df[c].replace("", float("nan")))
+    if "success" in df:
+        df["success"] = df["success"] == "true"
+    return df
+
+
+def sweep(concept: Union[str, Path, Concept], model: str = "static", *,
+          grid: Optional[Mapping[str, Tuple[float, float, int]]] = None,
+          sample: Optional[int] = None, ranges: Optional[Mapping[str, Tuple[float, float]]] = None,
+          seed: Optional[int] = None, sets: Optional[Mapping[str, float]] = None,
+          out: Union[str, Path], jobs: int = 1, scheduler: Optional[str] = None,
+          progress: bool = True) -> "pd.DataFrame":  # noqa: F821
+    """Run (or continue) a sweep into `out`; returns its rows in plan order as a DataFrame."""
+    import pandas as pd
+    from tqdm.auto import tqdm
+
+    if model not in ("static", "dynamic"):
+        raise ValueError(f"model: unknown model '{model}' (static, dynamic)")
+    if (grid is None) == (sample is None):
+        raise ValueError("give either a grid or a sample (with ranges and a seed), not both or neither")
+    if int(jobs) != jobs or jobs < 1:
+        raise ValueError(f"jobs must be a whole number >= 1, got {jobs}")
+    plan = grid_plan(grid) if grid is not None else sample_plan(sample, ranges or {}, seed)
+    base = concept if isinstance(concept, Concept) else load_concept(concept)
+    sets = dict(sets or {})
+    for name in plan.names:
+        if name not in base.parameters:
+            raise ConceptError(base.source, f"parameters.{name}",
+                               f"unknown parameter '{name}' (known: {', '.join(sorted(base.parameters))})")
+        if name in sets:
+            raise ValueError(f"{name}: both swept and fixed with --set")
+    base = base.with_overrides(sets)  # checks the fixed values once, before any solving
+    out = Path(out)
+    columns = list(plan.names) + STATE_COLUMNS + METRIC_COLUMNS
+    names = plan.names
+
+    def key(row: Mapping[str, str]) -> Tuple[float, ...]:
+        return tuple(float(row[n]) for n in names)
+
+    with RunStore(out, columns, key=key) as store:
+        for note in store.repairs:
+            print(f"orthograsp: {store.path}: {note}", file=sys.stderr)
+        _check_manifest(out / "sweep.json", _manifest(base, model, plan, sets))
+        planned = {plan.key(c) for c in plan.cases}
+        stray = [k for k in store.done if k not in planned]
+        if stray:
+            raise RunStoreError(f"{store.path}: {len(stray)} row(s) are not cases of this sweep")
+        todo = [plan.values(i) for i, c in enumerate(plan.cases) if plan.key(c) not in store.done]
+        bar = tqdm(total=len(plan.cases), initial=len(plan.cases) - len(todo), disable=not progress,
+                   desc=f"sweep {base.name} ({model})", unit="case", file=sys.stderr)
+        try:
+            for row in _run(base, model, todo, jobs, scheduler):
+                store.append(row)
+                bar.set_postfix_str(f"{row['status']} F_hold={row.get('F_hold_N', '')[:8]}", refresh=False)
+                bar.update(1)
+        finally:
+            bar.close()
+        order = {plan.key(c): i for i, c in enumerate(plan.cases)}
+        rows = sorted(store.rows, key=lambda r: order[key(r)])
+        df = _typed(pd.DataFrame(rows, columns=columns))
+        tmp = out / "results.parquet.tmp"
+        df.to_parquet(tmp, engine="pyarrow", index=False)
+        os.replace(tmp, out / "results.parquet")
+    return df
+
+
+def _run(base: Concept, model: str, todo: List[Dict[str, float]], jobs: int, scheduler: Optional[str]):
+    """Rows of the todo cases as they finish: a thread pool, or a Dask cluster at `scheduler`."""
+    if not todo:
+        return
+    if scheduler:
+        from distributed import Client, as_completed as finished
+
+        with Client(scheduler, set_as_default=False) as client:
+            shared = client.scatter(base, broadcast=True)
+            futures = [client.submit(evaluate_case, shared, model, v, pure=False) for v in todo]
+            for fut in finished(futures, loop=client.loop):
+                yield fut.result()
+        return
+    if jobs == 1:
+        for v in todo:
+            yield evaluate_case(base, model, v)
+        return
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = [pool.submit(evaluate_case, base, model, v) for v in todo]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            for fut in futures:
+                fut.cancel()
