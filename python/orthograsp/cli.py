@@ -1,4 +1,4 @@
-"""The `orthograsp` command line: study, solve, show, sweep.
+"""The `orthograsp` command line: study, solve, show, sweep, concepts, compare.
 
 Errors (bad file, unknown parameter, impossible geometry, solver failure) end with exit
 status 1 (2 for usage errors) and a one-line message on stderr; `--debug` shows the
@@ -75,6 +75,20 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the cases on this Dask distributed scheduler (e.g. tcp://127.0.0.1:8786)")
     g.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    sub.add_parser("concepts", help="list the shipped concepts: name, then a one-line description")
+
+    c = sub.add_parser("compare", help="solve several concepts over the same cases and rank them",
+                       description="Writes DIR/compare.csv, DIR/compare.png and DIR/COMPARE.md; each concept's "
+                                   "sweeps go to DIR/runs/<concept>/<model>/ (a re-run continues them).")
+    c.add_argument("concepts", nargs="+", metavar="CONCEPT", help="concept file paths or shipped names (>= 2)")
+    c.add_argument("--grid", action="extend", nargs="+", metavar="[CONCEPT:]NAME=START:STOP:COUNT", default=[],
+                   help="a grid for every concept (NAME must exist in each), or for one concept with CONCEPT:")
+    c.add_argument("--models", default="static,dynamic", help="comma-separated model kinds (default static,dynamic)")
+    c.add_argument("--out", required=True, help="output directory")
+    c.add_argument("--jobs", type=int, default=1, help="cases solved in parallel threads (default 1)")
+    c.add_argument("--scheduler", metavar="ADDRESS", help="run the cases on this Dask distributed scheduler")
+    c.add_argument("--no-progress", action="store_true", help="no progress bars")
 
     w = sub.add_parser("show", help="draw a concept's assembled starting configuration")
     w.add_argument("concept")
@@ -191,6 +205,40 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_concepts(args) -> int:
+    import tomllib
+    from importlib import resources
+
+    from .concepts import shipped_concepts
+
+    folder = resources.files("orthograsp.concepts")
+    for name in shipped_concepts():
+        head = tomllib.loads(folder.joinpath(name + ".toml").read_text(encoding="utf-8")).get("concept", {})
+        print(f"{name}  {' '.join(str(head.get('description', '')).split())}")
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from .compare import compare, parse_compare_grid, rank
+
+    models = [m.strip() for m in args.models.split(",") if m.strip()]
+    if args.jobs < 1:
+        raise CliError("--jobs must be >= 1")
+    try:
+        grids = parse_compare_grid(args.grid)
+        table = compare(args.concepts, grids=grids, models=models, out=Path(args.out), jobs=args.jobs,
+                        scheduler=args.scheduler, progress=not args.no_progress)
+    except ValueError as exc:
+        if type(exc) is not ValueError:
+            raise
+        raise CliError(str(exc)) from None
+    for i, s in enumerate(rank(table), 1):
+        print(f"{i}. {s['concept']}: {s['held']}/{s['cases']} cases hold, mean F_hold {s['F_hold_mean_N']:.2f} N, "
+              f"mean F_pull {s['F_pull_mean_N']:.2f} N")
+    print(f"written: {args.out}/compare.csv, compare.png, COMPARE.md")
+    return 0
+
+
 def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
@@ -205,7 +253,8 @@ def _cmd_show(args) -> int:
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show, "sweep": _cmd_sweep}[args.command](args)
+        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show, "sweep": _cmd_sweep,
+                "concepts": _cmd_concepts, "compare": _cmd_compare}[args.command](args)
     except KeyboardInterrupt:
         print("orthograsp: interrupted (a study re-run on the same --out continues)", file=sys.stderr)
         return 130

@@ -66,9 +66,8 @@ class SweepPlan:
 
 
 def grid_plan(grid: Mapping[str, Tuple[float, float, int]]) -> SweepPlan:
-    """The cartesian product of COUNT evenly spaced values START..STOP (inclusive) per name."""
-    if not grid:
-        raise ValueError("grid: give at least one NAME=START:STOP:COUNT")
+    """The cartesian product of COUNT evenly spaced values START..STOP (inclusive) per name
+    (an empty grid: one case, the concept's own parameter values)."""
     axes = []
     total = 1
     for name, (start, stop, count) in grid.items():

@@ -14,6 +14,7 @@ from typing import Dict, Tuple
 import numpy as np
 
 from .. import _core
+from .cables import add_cables
 from .schema import ConceptError, Resolved
 
 __all__ = ["GeometryError", "build_spec", "build_model", "start_state", "initial_guess", "Built", "build"]
@@ -55,6 +56,7 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
                            start_time=a.ramp_start, end_time=a.ramp_end)
         else:
             s.add_actuator(a.name, a.a, a.b, a.area, a.pressure)
+    add_cables(s, rc.cables, dyn)  # [cables.<name>]: concepts/cables.py
     for sh in rc.shapes.values():
         if sh.type == "circle":
             s.add_circle(sh.name, sh.body, list(sh.a), sh.radius)

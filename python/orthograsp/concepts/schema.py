@@ -18,6 +18,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from .cables import read_cables
 from .expressions import ExpressionError, check_identifier, evaluate
 
 __all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
@@ -238,6 +239,7 @@ class Resolved:
     static: RStatic
     dynamic: RDynamic
     length_unit: float  # SI factor of the file's length unit (for reports)
+    cables: Dict[str, Any] = field(default_factory=dict)  # name -> cables.RCable
 
     def contact_group(self, group: str) -> List[str]:
         return [c.name for c in self.contacts.values() if c.group == group]
@@ -355,7 +357,7 @@ class _Reader:
 
 # ---- the concept ------------------------------------------------------------------------------
 _TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
-              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study")
+              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study", "cables")
 _LAW_FIELDS = ("law", "stiffness", "exponent", "restitution", "onset_velocity_floor", "friction",
                "transition_velocity")
 _LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
@@ -441,8 +443,10 @@ class Concept:
         metrics = _read_metrics(r, d.get("metrics"), bodies, joints, contacts, actuators)
         static = _read_static(r, d.get("static"), variables, units)
         dynamic = _read_dynamic(r, d.get("dynamic"))
-        return Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
-                        contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+        rc = Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
+                      contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+        rc.cables = read_cables(r, d.get("cables"), check_point)  # [cables.<name>]: concepts/cables.py
+        return rc
 
     # -- the study section (validated by orthograsp.study) ------------------------------
     @property

@@ -1,0 +1,247 @@
+"""Concepts compared: the same cases through each concept, side by side and ranked.
+
+>>> from orthograsp.compare import compare
+>>> df = compare(["exemplary", "lever", "tendon_glove"], grids={None: {"D_obj_mm": (60, 67.5, 2)}},
+...              out="results/compare")
+
+Each concept is swept (``orthograsp.sweep``) once per model kind into
+``DIR/runs/<concept>/<model>/`` (locked, resumable). A grid given for all concepts
+(key ``None``; ``--grid NAME=START:STOP:COUNT`` on the command line) needs a parameter
+every concept declares; a grid for one concept (``--grid CONCEPT:NAME=...``) sweeps only
+it. A concept without a grid is solved once at its own parameter values.
+
+Writes, in DIR:
+  compare.csv   one row per concept, model and case (the sweep's columns, plus concept,
+                case and contact count);
+  compare.png   F_hold, F_pull, torque ratio and touching contacts per concept and case;
+  COMPARE.md    the concepts ranked, with the rule stated, and static vs dynamic per concept.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+from .concepts import Concept, ConceptError, load_concept
+from .sweep import METRIC_COLUMNS, STATE_COLUMNS, parse_grid, sweep
+
+__all__ = ["compare", "parse_compare_grid", "rank", "write_compare_md", "compare_figure"]
+
+Grid = Mapping[str, Tuple[float, float, int]]
+
+
+def parse_compare_grid(items: Sequence[str]) -> Dict[Optional[str], Dict[str, Tuple[float, float, int]]]:
+    """['[CONCEPT:]NAME=START:STOP:COUNT', ...] -> {concept or None: grid}."""
+    out: Dict[Optional[str], Dict[str, Tuple[float, float, int]]] = {}
+    for item in items:
+        head, _, _ = item.partition("=")
+        concept, sep, _ = head.partition(":")
+        key, text = (concept.strip(), item[len(concept) + 1:]) if sep else (None, item)
+        for name, axis in parse_grid([text]).items():
+            if name in out.setdefault(key, {}):
+                raise ValueError(f"--grid {item!r}: {name} given twice" + (f" for {key}" if key else ""))
+            out[key][name] = axis
+    return out
+
+
+def _case_label(row: Mapping, names: Sequence[str]) -> str:
+    return ", ".join(f"{n}={row[n]:g}" for n in names) if names else "defaults"
+
+
+def compare(concepts: Sequence[Union[str, Path, Concept]], *,
+            grids: Optional[Mapping[Optional[str], Grid]] = None, models: Sequence[str] = ("static", "dynamic"),
+            out: Union[str, Path], jobs: int = 1, scheduler: Optional[str] = None, progress: bool = True,
+            figures: bool = True) -> "pd.DataFrame":  # noqa: F821
+    """Sweep every concept for every model kind; write compare.csv/.png and COMPARE.md."""
+    import pandas as pd
+
+    loaded = [c if isinstance(c, Concept) else load_concept(c) for c in concepts]
+    if len(loaded) < 2:
+        raise ValueError("compare: give at least two concepts")
+    names = [c.name for c in loaded]
+    if len(set(names)) != len(names):
+        raise ValueError(f"compare: concept names repeat ({', '.join(names)}); each needs its own name")
+    for m in models:
+        if m not in ("static", "dynamic"):
+            raise ValueError(f"compare: unknown model '{m}' (static, dynamic)")
+    grids = dict(grids or {})
+    for key in grids:
+        if key is not None and key not in names:
+            raise ValueError(f"--grid {key}:...: '{key}' is not one of the compared concepts ({', '.join(names)})")
+    plans = {}
+    for c in loaded:  # every parameter checked before anything is solved
+        g = {**grids.get(None, {}), **grids.get(c.name, {})}
+        for pname in g:
+            if pname not in c.parameters:
+                raise ConceptError(c.source, f"parameters.{pname}",
+                                   f"unknown parameter '{pname}' (known: {', '.join(sorted(c.parameters))}); "
+                                   f"grid it for one concept with --grid {names[0]}:{pname}=...")
+        plans[c.name] = g
+    out = Path(out)
+    frames = []
+    for c in loaded:
+        for m in models:
+            df = sweep(c, m, grid=plans[c.name], out=out / "runs" / c.name / m, jobs=jobs, scheduler=scheduler,
+                       progress=progress)
+            swept = list(plans[c.name])
+            df.insert(0, "case", [_case_label(r, swept) for _, r in df.iterrows()])
+            df.insert(0, "concept", c.name)
+            frames.append(df)
+    table = pd.concat(frames, ignore_index=True, sort=False)
+    table["n_contacts"] = [len(s.split("+")) if isinstance(s, str) and s else 0 for s in table["contacts"]]
+    params = [c for c in table.columns if c not in {"concept", "case", "n_contacts"} | set(STATE_COLUMNS)
+              | set(METRIC_COLUMNS)]
+    table = table[["concept", "case", *STATE_COLUMNS, *METRIC_COLUMNS, "n_contacts", *params]]
+    _atomic_csv(table, out / "compare.csv")
+    if figures:
+        compare_figure(table, out / "compare.png")
+    write_compare_md(table, out / "COMPARE.md", loaded)
+    return table
+
+
+def _atomic_csv(df, path: Path) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    df.to_csv(tmp, index=False)
+    os.replace(tmp, path)
+
+
+# ---- ranking --------------------------------------------------------------------------------------
+RANK_RULE = ("ranked by the share of cases that hold the object (every model kind), then by the mean F_pull of "
+             "the cases that hold (static model where it ran, else dynamic)")
+
+
+def rank(table) -> List[Dict[str, object]]:
+    """One summary per concept, best first (the rule: RANK_RULE)."""
+    out = []
+    for name, sub in table.groupby("concept", sort=False):
+        held = sub[sub["success"]]
+        ref_model = "static" if (sub["model"] == "static").any() else "dynamic"
+        ref = held[held["model"] == ref_model]
+        agreement = _static_dynamic(sub)
+        out.append({
+            "concept": name, "cases": int(len(sub)), "held": int(len(held)),
+            "share_held": float(len(held)) / len(sub) if len(sub) else 0.0,
+            "reference_model": ref_model,
+            "F_hold_mean_N": _mean(ref["F_hold_N"]), "F_hold_min_N": _min(ref["F_hold_N"]),
+            "F_hold_max_N": _max(ref["F_hold_N"]), "F_pull_mean_N": _mean(ref["F_pull_N"]),
+            "torque_ratio_mean": _mean(ref["torque_ratio"]), "contacts_mean": _mean(ref["n_contacts"]),
+            "static_dynamic_max_rel_diff": agreement,
+            "failed": [f"{r['model']} {r['case']}: {r['status']}" for _, r in sub[~sub["success"]].iterrows()],
+        })
+    out.sort(key=lambda s: (-s["share_held"], -(s["F_pull_mean_N"] if math.isfinite(s["F_pull_mean_N"]) else -1)))
+    return out
+
+
+def _static_dynamic(sub) -> float:
+    """Largest |F_hold dynamic - static| / static over the cases both models hold (nan: none)."""
+    st = sub[(sub["model"] == "static") & sub["success"]].set_index("case")["F_hold_N"]
+    dy = sub[(sub["model"] == "dynamic") & sub["success"]].set_index("case")["F_hold_N"]
+    both = st.index.intersection(dy.index)
+    if len(both) == 0:
+        return math.nan
+    return float(max(abs(dy[k] - st[k]) / st[k] for k in both))
+
+
+def _mean(s) -> float:
+    s = s.dropna()
+    return float(s.mean()) if len(s) else math.nan
+
+
+def _min(s) -> float:
+    s = s.dropna()
+    return float(s.min()) if len(s) else math.nan
+
+
+def _max(s) -> float:
+    s = s.dropna()
+    return float(s.max()) if len(s) else math.nan
+
+
+def _f(x: float, fmt: str = "{:.2f}") -> str:
+    return fmt.format(x) if isinstance(x, (int, float)) and math.isfinite(x) else "-"
+
+
+def write_compare_md(table, path: Path, concepts: Sequence[Concept]) -> str:
+    ranking = rank(table)
+    desc = {c.name: " ".join(str((c.data.get("concept") or {}).get("description", "")).split()) for c in concepts}
+    models = ", ".join(sorted(set(table["model"])))
+    lines = ["# Concepts compared", "",
+             f"{len(ranking)} concepts, model kinds: {models}; {len(table)} solves in all. The concepts are "
+             f"{RANK_RULE}.", "", "## Ranking", "",
+             "| rank | concept | held | F_hold [N] mean (min-max) | F_pull [N] mean | torque ratio mean | "
+             "contacts mean | static vs dynamic F_hold |",
+             "|---|---|---|---|---|---|---|---|"]
+    for i, s in enumerate(ranking, 1):
+        lines.append(f"| {i} | {s['concept']} | {s['held']}/{s['cases']} | {_f(s['F_hold_mean_N'])} "
+                     f"({_f(s['F_hold_min_N'])}-{_f(s['F_hold_max_N'])}) | {_f(s['F_pull_mean_N'])} | "
+                     f"{_f(s['torque_ratio_mean'], '{:.3f}')} | {_f(s['contacts_mean'], '{:.1f}')} | "
+                     f"{_f(100 * s['static_dynamic_max_rel_diff'], '{:.2g} %')} |")
+    lines += ["", f"Means are over the cases that hold, in the {'static' if 'static' in models else 'dynamic'} "
+              "model where it ran. 'static vs dynamic' is the largest relative F_hold difference over the cases "
+              "both models hold.", "", "## Concepts", ""]
+    for s in ranking:
+        lines.append(f"- **{s['concept']}**: {desc.get(s['concept']) or '(no description)'}")
+        for f in s["failed"]:
+            lines.append(f"  - no grasp: {f}")
+    lines += ["", "## Every case", "",
+              "| concept | model | case | status | F_hold [N] | F_pull [N] | torque ratio | contacts |",
+              "|---|---|---|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        lines.append(f"| {r['concept']} | {r['model']} | {r['case']} | {r['status']} | {_f(r['F_hold_N'])} | "
+                     f"{_f(r['F_pull_N'])} | {_f(r['torque_ratio'], '{:.3f}')} | {r['contacts'] or '-'} |")
+    lines += ["", "Files: `compare.csv`, `compare.png`, `runs/<concept>/<model>/results.csv` (each sweep).", ""]
+    text = "\n".join(lines)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+    return text
+
+
+# ---- the figure ---------------------------------------------------------------------------------
+PANELS = (("F_hold_N", "F_hold [N]"), ("F_pull_N", "F_pull [N]"), ("torque_ratio", "torque ratio M_PIP/M_MCP"),
+          ("n_contacts", "touching contacts"))
+
+
+def compare_figure(table, path: Path) -> None:
+    """Four bar panels: one group of bars per concept and case, one bar per model kind; a case
+    that does not hold the object is drawn as an 'x' on the axis."""
+    import matplotlib.figure
+    import numpy as np
+
+    groups = list(dict.fromkeys(zip(table["concept"], table["case"])))
+    models = list(dict.fromkeys(table["model"]))
+    width = 0.8 / max(len(models), 1)
+    fig = matplotlib.figure.Figure(figsize=(max(6.0, 0.9 * len(groups) + 2), 9), layout="constrained")
+    axes = fig.subplots(len(PANELS), 1, sharex=True)
+    x = np.arange(len(groups))
+    concepts = list(dict.fromkeys(table["concept"]))
+    palette = {m: c for m, c in zip(models, ("#4c72b0", "#dd8452", "#55a868"))}
+    for ax, (col, label) in zip(axes, PANELS):
+        for k, m in enumerate(models):
+            sub = table[table["model"] == m].set_index(["concept", "case"])
+            vals, failed = [], []
+            for g in groups:
+                held = g in sub.index and bool(sub.loc[g, "success"])
+                v = float(sub.loc[g, col]) if held else math.nan
+                vals.append(v if math.isfinite(v) else 0.0)
+                failed.append(g in sub.index and not held)
+            pos = x - 0.4 + width * (k + 0.5)
+            ax.bar(pos, vals, width, label=m, color=palette.get(m, "#888888"))
+            fx = [p for p, f in zip(pos, failed) if f]
+            if fx:
+                ax.plot(fx, [0.0] * len(fx), "x", color="#c44e52", markersize=8, markeredgewidth=2,
+                        label="no grasp")
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+        for i in range(1, len(concepts)):  # separators between concepts
+            first = next(j for j, g in enumerate(groups) if g[0] == concepts[i])
+            ax.axvline(first - 0.5, color="#999999", lw=0.8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    unique = dict(zip(labels, handles))  # one 'no grasp' entry however many models failed
+    axes[0].legend(unique.values(), unique.keys(), loc="upper right", fontsize=8)
+    axes[-1].set_xticks(x, [f"{c}\n{case}" for c, case in groups], rotation=30, ha="right", fontsize=7)
+    fig.suptitle("Concepts compared: " + ", ".join(concepts))
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, path)

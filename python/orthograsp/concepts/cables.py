@@ -1,0 +1,75 @@
+"""Cables (tendons) in concept files: ``[cables.<name>]`` -> the kernel's cable element.
+
+A cable runs along a polyline of body points (an anchor, guide points, an end) and is
+pulled with a tension T; its potential is V = T * L(q), L the sum of the segment lengths,
+so the tension does the work -T dL as the cable shortens.
+
+```toml
+[cables.flexor]
+path = ["ground/anchor", "PP/g1", "PP/g2", "IP/g3", "DP/end"]   # >= 2 points, "body/point"
+tension = "tension_N"              # force unit; the static model uses this value
+dynamic_profile = "smooth"         # constant | linear | smooth (dynamic model: from 0 at
+ramp_start = 0.0                   #   ramp_start to the tension at ramp_end, time unit)
+ramp_end = 0.1
+```
+
+Consecutive points must lie on different bodies (a segment within one body has a fixed
+length and does nothing). Read by :func:`read_cables` when a concept is resolved, added to
+a model by :func:`add_cables`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, List
+
+__all__ = ["RCable", "read_cables", "add_cables", "CABLE_FIELDS"]
+
+CABLE_FIELDS = ("path", "tension", "dynamic_profile", "ramp_start", "ramp_end")
+_PROFILES = ("constant", "linear", "smooth")
+
+
+@dataclass
+class RCable:
+    name: str
+    path: List[str]  # "body/point", consecutive points on different bodies
+    tension: float  # N
+    dynamic_profile: str
+    ramp_start: float  # s
+    ramp_end: float  # s
+
+
+def read_cables(r: Any, table: Any, check_point: Callable[[str, str], None]) -> Dict[str, RCable]:
+    """The ``[cables]`` section, validated (r: the schema's field reader, in the file's units)."""
+    t = r.table(table, "cables", required=False)
+    out: Dict[str, RCable] = {}
+    for name, ct in t.items():
+        path = f"cables.{name}"
+        ct = r.table(ct, path)
+        r.keys(ct, path, CABLE_FIELDS, ("path", "tension"))
+        points = r.strings(ct, "path", path)
+        if len(points) < 2:
+            raise r.error(f"{path}.path", f"a cable needs at least 2 points, got {len(points)}")
+        for i, ref in enumerate(points):
+            check_point(ref, f"{path}.path[{i}]")
+        for i in range(1, len(points)):
+            if points[i - 1].split("/")[0] == points[i].split("/")[0]:
+                raise r.error(f"{path}.path[{i}]", f"'{points[i - 1]}' and '{points[i]}' are on the same body: "
+                                                   "a segment within one body never changes length")
+        tension = r.number(ct, "tension", path, "force", nonnegative=True)
+        profile = r.string(ct, "dynamic_profile", path, _PROFILES, default="constant")
+        t0 = r.number(ct, "ramp_start", path, "time", default=0.0)
+        t1 = r.number(ct, "ramp_end", path, "time", default=0.0)
+        if profile != "constant" and not t1 > t0:
+            raise r.error(f"{path}.ramp_end", f"must be after ramp_start for a '{profile}' profile")
+        out[name] = RCable(name, points, tension, profile, t0, t1)
+    return out
+
+
+def add_cables(spec: Any, cables: Dict[str, RCable], dynamic: bool) -> None:
+    """Add the cables to a kernel ModelSpec (static model: the final tension, constant)."""
+    for c in cables.values():
+        if dynamic and c.dynamic_profile != "constant":
+            spec.add_cable(c.name, c.path, c.tension, profile=c.dynamic_profile, start_value=0.0,
+                           start_time=c.ramp_start, end_time=c.ramp_end)
+        else:
+            spec.add_cable(c.name, c.path, c.tension)
