@@ -12,6 +12,7 @@ namespace orthograsp_bindings {
 
 void bind_model(pybind11::module_& m);
 void bind_kernel(pybind11::module_& m);
+void bind_grasp(pybind11::module_& m);
 void bind_result(pybind11::module_& m);
 void bind_dynamic(pybind11::module_& m);
 void bind_static(pybind11::module_& m);

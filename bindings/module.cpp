@@ -14,6 +14,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<orthograsp::AssemblyError>(m, "AssemblyError", PyExc_RuntimeError);
   orthograsp_bindings::bind_model(m);
   orthograsp_bindings::bind_kernel(m);
+  orthograsp_bindings::bind_grasp(m);
   orthograsp_bindings::bind_result(m);
   orthograsp_bindings::bind_dynamic(m);
   orthograsp_bindings::bind_static(m);

@@ -60,7 +60,8 @@ void bind_result(py::module_& m) {
       .def_readonly("holds_object", &Minimum::holds_object)
       .def_readonly("stability", &Minimum::stability)
       .def_readonly("starts", &Minimum::starts)
-      .def_readonly("hold_force", &Minimum::hold_force);
+      .def_readonly("hold_force", &Minimum::hold_force)
+      .def_readonly("grasp", &Minimum::grasp, "GraspEvaluation at q");
   py::class_<Result>(m, "Result", "What a solver returns (static and dynamic alike).")
       .def_readonly("status", &Result::status)
       .def_readonly("success", &Result::success)
@@ -77,6 +78,7 @@ void bind_result(py::module_& m) {
       .def_readonly("history", &Result::history)
       .def_readonly("stability", &Result::stability)
       .def_readonly("minima", &Result::minima)
+      .def_readonly("grasp", &Result::grasp, "GraspEvaluation at q (verdict NoObjectDeclared without a rule)")
       .def("__repr__", [](const Result& r) {
         return "<Result " + r.status + ": " + r.reason + ">";
       });

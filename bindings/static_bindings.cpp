@@ -66,8 +66,6 @@ void bind_static(py::module_& m) {
       .def_readwrite("stability_tolerance", &StaticOptions::stability_tolerance)
       .def_readwrite("threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
       .def_readwrite("merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
-      .def_readwrite("contact_force_threshold", &StaticOptions::contact_force_threshold, "N")
-      .def_readwrite("net_force_ratio", &StaticOptions::net_force_ratio)
       .def_readwrite("prune_starts", &StaticOptions::prune_starts)
       .def("__repr__", [](const StaticOptions& o) {
         return std::string("<StaticOptions backend=") + (o.backend == StaticBackend::Ipopt ? "ipopt" : "slsqp") +
@@ -82,8 +80,16 @@ void bind_static(py::module_& m) {
       .def_property_readonly("options", &StaticSolver::options)
       .def("solve", &StaticSolver::solve, py::arg("q0"), py::call_guard<py::gil_scoped_release>(),
            "One start (assembled first). Returns a Result; never raises for a solver failure.")
-      .def("solve_multistart", &StaticSolver::solve_multistart, py::arg("q0"), py::arg("object_body"),
-           py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
+      .def("solve_multistart",
+           py::overload_cast<const Eigen::VectorXd&, const Eigen::MatrixXd&>(&StaticSolver::solve_multistart,
+                                                                             py::const_),
+           py::arg("q0"), py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
+           "Starts with the grasp rule's object centred at each row (x, y) of starts; every distinct minimum in "
+           "Result.minima, the grasp selected by the rule in Result.q and Result.grasp.")
+      .def("solve_multistart",
+           py::overload_cast<const Eigen::VectorXd&, const std::string&, const Eigen::MatrixXd&>(
+               &StaticSolver::solve_multistart, py::const_),
+           py::arg("q0"), py::arg("object_body"), py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
            "Starts with the object's centre of mass at each row (x, y) of starts; every distinct minimum in "
            "Result.minima, the selected grasp in Result.q.");
   m.def("grid_starts", &grid_starts, py::arg("x_min"), py::arg("x_max"), py::arg("y_min"), py::arg("y_max"),

@@ -239,12 +239,18 @@ DynamicSolver::DynamicSolver(Model model, DynamicOptions options) : model_(std::
   options_.validate();
 }
 
-Result DynamicSolver::solve(const VecRef& q0, const VecRef& v0) const { return run(q0, v0, options_.t_end, true); }
+Result DynamicSolver::solve(const VecRef& q0, const VecRef& v0) const {
+  Result r = run(q0, v0, options_.t_end, true);
+  if (r.q.size() == model_.num_coordinates() && r.q.allFinite()) r.grasp = evaluate_grasp(model_, r.time, r.q);
+  return r;
+}
 
 Result DynamicSolver::simulate(const VecRef& q0, const VecRef& v0, double t_end) const {
   if (!(std::isfinite(t_end) && t_end > options_.start_time))
     throw std::invalid_argument("simulate: t_end must be finite and > start_time");
-  return run(q0, v0, t_end, false);
+  Result r = run(q0, v0, t_end, false);
+  if (r.q.size() == model_.num_coordinates() && r.q.allFinite()) r.grasp = evaluate_grasp(model_, r.time, r.q);
+  return r;
 }
 
 Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end, bool settle) const {

@@ -364,6 +364,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     }
     inequalities_.push_back(r);
   }
+  grasp_indices_ = resolve_grasp_rule(*this);
 }
 
 Model Model::with_parameters(const std::map<std::string, double>& values) const {

@@ -47,8 +47,30 @@ std::vector<int> merge_states(std::vector<StageState>& states, const std::vector
 
 }  // namespace
 
+Result StaticSolver::solve_multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) const {
+  if (model_.grasp_indices().object < 0)
+    throw ModelError("StaticSolver.solve_multistart: the model declares no object body (set its grasp rule)");
+  return multistart(q0, starts, model_);
+}
+
 Result StaticSolver::solve_multistart(const Eigen::VectorXd& q0, const std::string& object_body,
                                       const Eigen::MatrixXd& starts) const {
+  const int body = model_.body_index(object_body);  // ModelError when unknown
+  if (model_.grasp_indices().object >= 0) {
+    if (model_.grasp_indices().object != body)
+      throw std::invalid_argument("StaticSolver.solve_multistart: object '" + object_body +
+                                  "' is not the grasp rule's object body '" + model_.grasp().object_body + "'");
+    return multistart(q0, starts, model_);
+  }
+  // A model without a rule: the default rule on this object, no required groups.
+  ModelSpec spec = model_.spec();
+  spec.grasp = GraspRule{};
+  spec.grasp.object_body = object_body;
+  return multistart(q0, starts, Model(std::move(spec)));
+}
+
+Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts,
+                                const Model& rule_model) const {
   const auto t0 = std::chrono::steady_clock::now();
   if (q0.size() != model_.num_coordinates())
     throw std::invalid_argument("StaticSolver.solve_multistart: expected " + std::to_string(model_.num_coordinates()) +
@@ -56,9 +78,7 @@ Result StaticSolver::solve_multistart(const Eigen::VectorXd& q0, const std::stri
   if (starts.cols() != 2) throw std::invalid_argument("StaticSolver.solve_multistart: starts must be (k, 2)");
   if (!q0.allFinite() || !starts.allFinite())
     throw std::invalid_argument("StaticSolver.solve_multistart: non-finite q0 or starts");
-  const int body = model_.body_index(object_body);
-  if (model_.bodies()[body].coordinate < 0)
-    throw std::invalid_argument("StaticSolver.solve_multistart: the object cannot be ground");
+  const int body = rule_model.grasp_indices().object;
   const int num_starts = static_cast<int>(starts.rows());
 
   // Assemble every start: the object's centre of mass prescribed, fixed coordinates kept.
@@ -138,10 +158,9 @@ Result StaticSolver::solve_multistart(const Eigen::VectorXd& q0, const std::stri
     mn.kkt_residual = finals[t].statistics.at("kkt_residual");
     mn.stability = finals[t].stability;
     mn.starts = states[alive[t]].starts;
-    const BodyContactSummary hold =
-        body_contact_summary(model_, finals[t].contacts, body, options_.contact_force_threshold);
-    mn.hold_force = hold.hold_force;
-    mn.holds_object = hold.touching_bodies >= 2 && hold.net_force.norm() <= options_.net_force_ratio * hold.hold_force;
+    mn.grasp = evaluate_grasp(rule_model, kStaticTime, mn.q);
+    mn.hold_force = mn.grasp.hold_force;
+    mn.holds_object = mn.grasp.holds;
     minimum_of[t] = static_cast<int>(r.minima.size());
     r.minima.push_back(mn);
   }
@@ -165,10 +184,12 @@ Result StaticSolver::solve_multistart(const Eigen::VectorXd& q0, const std::stri
     const std::vector<Minimum> minima = std::move(r.minima);
     r = finals[t];
     r.minima = minima;
+    r.grasp = r.minima[best].grasp;
     if (!r.minima[best].holds_object) {
       r.status = "no_grasp";
       r.success = false;
-      r.reason = "no converged point holds the object; the lowest KKT residual is reported: " + r.reason;
+      r.reason = "no converged point holds the object (selected point: " + r.grasp.explanation +
+                 "); the lowest KKT residual is reported: " + r.reason;
     } else {
       r.reason = "grasp selected from " + std::to_string(r.minima.size()) + " distinct point(s): " + r.reason;
     }

@@ -29,8 +29,6 @@ void validate(const Model& model, const StaticOptions& o) {
   require(o.stability_tolerance >= 0.0, "stability_tolerance must be >= 0");
   require(o.threads >= 1, "threads must be >= 1");
   require(o.merge_tolerance >= 0.0, "merge_tolerance must be >= 0");
-  require(o.contact_force_threshold >= 0.0, "contact_force_threshold must be >= 0");
-  require(o.net_force_ratio >= 0.0, "net_force_ratio must be >= 0");
   for (double k : o.stiffness_stages) require(k > 0.0 && std::isfinite(k), "stiffness stages must be > 0");
   std::vector<int> fixed = o.fixed_coordinates;
   std::sort(fixed.begin(), fixed.end());
@@ -105,6 +103,7 @@ Result StaticSolver::solve(const Eigen::VectorXd& q0) const {
     run_stage(chain_[k], k, k == final_stage, s, options_, energy_scale);
   }
   r = finish_static_result(model_, s, options_, energy_scale, final_stage);
+  if (r.q.allFinite()) r.grasp = evaluate_grasp(model_, kInf, r.q);
   r.statistics["stages"] = static_cast<double>(chain_.size());
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.statistics["wall_time"] = r.wall_time;

@@ -57,32 +57,4 @@ EquilibriumCheck check_equilibrium(const StaticProblem& problem, const VectorXd&
   return c;
 }
 
-BodyContactSummary body_contact_summary(const Model& model, const std::vector<ContactReport>& reports, int body,
-                                        double threshold) {
-  BodyContactSummary s;
-  std::vector<int> touching;
-  for (const ContactReport& r : reports) {
-    const ContactPair& pair = model.contacts()[r.pair];
-    int other = -1;
-    double sign = 0.0;
-    if (pair.body_circle == body) {
-      other = pair.body_segment;
-      sign = 1.0;  // the report's force acts on the circle
-    } else if (pair.body_segment == body) {
-      other = pair.body_circle;
-      sign = -1.0;
-    } else {
-      continue;
-    }
-    if (r.normal_force <= 0.0) continue;
-    ++s.active_contacts;
-    s.hold_force += r.normal_force;
-    s.net_force += sign * r.normal_force * r.normal + sign * r.tangential_force * r.tangent;
-    if (r.normal_force > threshold && std::find(touching.begin(), touching.end(), other) == touching.end())
-      touching.push_back(other);
-  }
-  s.touching_bodies = static_cast<int>(touching.size());
-  return s;
-}
-
 }  // namespace orthograsp

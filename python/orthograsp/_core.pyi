@@ -1,5 +1,6 @@
 """Type stubs for orthograsp._core (the compiled kernel). SI units throughout."""
-from typing import Dict, List, Optional, Sequence, Tuple
+import enum
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,6 +46,8 @@ class ModelSpec:
                                 upper: float = ...) -> None: ...
     def add_turn_sine(self, name: str, p1: str, p2: str, p3: str, lower: float = ..., upper: float = ...) -> None: ...
     def add_contact_gap(self, name: str, contact: str, lower: float = 0.0, upper: float = ...) -> None: ...
+    def set_grasp_rule(self, object_body: str, groups: Dict[str, List[str]], contact_force_threshold: float = 0.5,
+                       net_force_ratio: float = 0.01) -> None: ...
     def add_parameter(self, name: str, value: float, targets: Sequence[Tuple[str, float]]) -> None: ...
 
 class Model:
@@ -149,6 +152,34 @@ class Stability:
     null_space_dimension: int
     verdict: str
 
+# The grasp rule (cpp/include/orthograsp/grasp.hpp), set with ModelSpec.set_grasp_rule(
+# object_body, groups: dict[str, list[str]], contact_force_threshold=0.5, net_force_ratio=0.01)
+# and checked by Model(spec); Model.grasp / ModelSpec.grasp return it.
+class GraspVerdict(enum.Enum):
+    Holds = ...
+    NoObjectDeclared = ...
+    NothingTouches = ...
+    MissingGroup = ...
+    Unbalanced = ...
+
+class GraspRule:
+    object_body: str
+    groups: Dict[str, List[str]]  # each group needs >= 1 contact above the threshold
+    contact_force_threshold: float  # N
+    net_force_ratio: float  # |net contact force on the object| <= ratio x F_hold
+
+class GraspEvaluation:
+    verdict: GraspVerdict
+    holds: bool
+    hold_force: float  # N, sum of normal forces on the object
+    net_force: Array  # N, world
+    touching: List[str]
+    missing_groups: List[str]
+    explanation: str
+    def to_dict(self) -> Dict[str, Any]: ...
+
+def evaluate_grasp(model: Model, t: float, q: Array) -> GraspEvaluation: ...
+
 class Minimum:
     q: Array
     energy: float
@@ -157,6 +188,7 @@ class Minimum:
     stability: Stability
     starts: int
     hold_force: float
+    grasp: GraspEvaluation
 
 class Result:
     status: str
@@ -174,6 +206,7 @@ class Result:
     history: History
     stability: Stability
     minima: List[Minimum]
+    grasp: GraspEvaluation  # the model's grasp rule at q (NoObjectDeclared without one)
 
 # ---- dynamic solver (issue 3) -------------------------------------------------------------
 # >>> dynamic section
@@ -238,8 +271,6 @@ class StaticOptions:
     stability_tolerance: float   # relative, neutral band of the reduced Hessian (1e-9)
     threads: int                 # multistart worker threads (Ipopt with MUMPS is serialised)
     merge_tolerance: float       # m / rad, two end points closer are one minimum (1e-6)
-    contact_force_threshold: float  # N, a contact touches above this (0.5)
-    net_force_ratio: float       # holds: |net contact force| <= ratio x hold force (1e-2)
     prune_starts: bool           # stop continuing starts whose object touches nothing
     def __init__(self) -> None: ...
 
@@ -252,6 +283,8 @@ class StaticSolver:
     model: Model
     options: StaticOptions
     def solve(self, q0: Array) -> Result: ...
+    def solve_multistart(self, q0: Array, starts: Array) -> Result: ...  # the grasp rule's object
+    # older form: object_body must be the rule's object (or the model has no rule)
     def solve_multistart(self, q0: Array, object_body: str, starts: Array) -> Result: ...
 
 def grid_starts(x_min: float, x_max: float, y_min: float, y_max: float, spacing: float) -> Array: ...

@@ -151,8 +151,6 @@ def static_options(built: Built) -> Any:
         "backend": rc.static.backend,
         "stiffness_stages": stages,
         "fixed_coordinates": fixed,
-        "contact_force_threshold": rc.static.min_contact_force,
-        "net_force_ratio": rc.static.max_net_force_ratio,
     }
     for key in ("tolerance", "kkt_tolerance", "constraint_tolerance"):
         if getattr(rc.static, key) is not None:

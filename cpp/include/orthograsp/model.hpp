@@ -79,6 +79,13 @@ struct Inequality {
   double lower, upper;
 };
 
+// The grasp rule with names resolved: the object body (-1: none) and, per required
+// group, its contact pair indices.
+struct GraspIndices {
+  int object = -1;
+  std::vector<std::vector<int>> groups;
+};
+
 class Model {
  public:
   explicit Model(ModelSpec spec);  // validates; throws ModelError naming the culprit
@@ -100,6 +107,8 @@ class Model {
   const std::vector<Shape>& shapes() const { return shapes_; }
   const std::vector<ContactPair>& contacts() const { return contacts_; }
   const std::vector<Inequality>& inequalities() const { return inequalities_; }
+  const GraspRule& grasp() const { return spec_.grasp; }
+  const GraspIndices& grasp_indices() const { return grasp_indices_; }
 
   int body_index(const std::string& name) const;   // throws ModelError if unknown
   int point_index(const std::string& body, const std::string& point) const;
@@ -122,7 +131,12 @@ class Model {
   std::vector<ContactPair> contacts_;
   std::vector<Inequality> inequalities_;
   int num_constraints_ = 0;
+  GraspIndices grasp_indices_;
 };
+
+// Validates a model's grasp rule against its bodies and contacts (grasp.cpp); throws
+// ModelError naming the group or contact.
+GraspIndices resolve_grasp_rule(const Model& model);
 
 // Applies one parameter target ("collection:element.field") to a spec; throws ModelError.
 void apply_parameter_target(ModelSpec& spec, const std::string& path, double value);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "orthograsp/grasp.hpp"
+
 namespace orthograsp {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -176,6 +178,7 @@ struct ModelSpec {
   std::vector<ContactSpec> contacts;
   std::vector<InequalitySpec> inequalities;
   std::vector<ParameterSpec> parameters;
+  GraspRule grasp;  // what holding the object means (grasp.hpp); default: no object declared
 };
 
 }  // namespace orthograsp

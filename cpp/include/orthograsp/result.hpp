@@ -51,10 +51,11 @@ struct Minimum {
   Eigen::VectorXd q;
   double energy = 0.0;
   double kkt_residual = 0.0;  // norm of the projected gradient
-  bool holds_object = false;
+  bool holds_object = false;  // grasp.holds
   Stability stability;
   int starts = 0;  // how many starts converged to it
-  double hold_force = 0.0;  // sum of normal contact forces on the object, N
+  double hold_force = 0.0;  // grasp.hold_force: sum of normal contact forces on the object, N
+  GraspEvaluation grasp;    // the model's grasp rule at q
 };
 
 struct Result {
@@ -71,6 +72,7 @@ struct Result {
   History history;                  // dynamic, when requested
   Stability stability;              // static
   std::vector<Minimum> minima;      // static multistart
+  GraspEvaluation grasp;            // the model's grasp rule at q (NoObjectDeclared without one)
 };
 
 // Joint reactions for all joints from multipliers lambda (kernel's joint_reaction).

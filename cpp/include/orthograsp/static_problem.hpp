@@ -131,17 +131,6 @@ EquilibriumCheck check_equilibrium(const StaticProblem& problem, const VectorXd&
 Stability evaluate_stability(const StaticProblem& problem, const VectorXd& q, const EquilibriumCheck& check,
                              const StaticOptions& options);
 
-// Sum of normal forces on `body` from its contacts, the net contact force on it, and
-// the number of distinct other bodies touching it with more than `threshold`.
-struct BodyContactSummary {
-  double hold_force = 0.0;
-  Eigen::Vector2d net_force = Eigen::Vector2d::Zero();
-  int touching_bodies = 0;
-  int active_contacts = 0;
-};
-BodyContactSummary body_contact_summary(const Model& model, const std::vector<ContactReport>& reports, int body,
-                                        double threshold);
-
 // ---- continuation (static_continuation.cpp) ------------------------------------------
 // The state of one start as it moves through the stages of the chain.
 struct StageState {

@@ -71,8 +71,6 @@ struct StaticOptions {
   // Multistart.
   int threads = 1;                   // NB: Ipopt calls with MUMPS are serialised (not thread-safe)
   double merge_tolerance = 1e-6;     // m / rad: two solutions closer than this are one
-  double contact_force_threshold = 0.5;  // N: a contact "touches" above this normal force
-  double net_force_ratio = 1e-2;     // |net contact force on object| <= ratio x hold force
   bool prune_starts = true;          // stop continuing starts whose object touches nothing
 };
 
@@ -93,18 +91,24 @@ class StaticSolver {
   // ("converged", "not_converged", "infeasible", "failed") and Result.reason.
   Result solve(const Eigen::VectorXd& q0) const;
 
-  // Many starts: the object body's centre is placed at each row (x, y) of `starts`, the
-  // rest assembled from q0; all distinct converged points go to Result.minima, the
-  // selected one (holds the object, stable preferred, then the lowest KKT residual) to
-  // Result.q. Status "converged" with a selected grasp, "no_grasp" when points converged
-  // but none holds the object (Result.q: the lowest KKT residual), "failed" when none
-  // converged. A point holds the object when contacts with normal force above
-  // contact_force_threshold touch it from at least two other bodies and the net contact
-  // force on it is at most net_force_ratio x its hold force.
+  // Many starts: the grasp rule's object body (ModelSpec::grasp) is placed with its
+  // centre at each row (x, y) of `starts`, the rest assembled from q0; all distinct
+  // converged points go to Result.minima (each with its GraspEvaluation), the selected one
+  // to Result.q and Result.grasp: a point that holds by the rule first, then a stable
+  // one, then the lowest KKT residual. Status "converged" with a selected grasp,
+  // "no_grasp" when points converged but none holds the object (Result.q: the best of
+  // them by the same order), "failed" when none converged. Throws ModelError when the
+  // model declares no object body.
+  Result solve_multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) const;
+
+  // Older form naming the object: it must be the rule's object body; on a model without
+  // a rule, the default GraspRule on that body (no required groups) is used.
   Result solve_multistart(const Eigen::VectorXd& q0, const std::string& object_body,
                           const Eigen::MatrixXd& starts) const;
 
  private:
+  Result multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts, const Model& rule_model) const;
+
   Model model_;
   StaticOptions options_;
   std::vector<Model> chain_;  // continuation stages, ending with model_ itself

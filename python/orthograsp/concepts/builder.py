@@ -80,6 +80,10 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
                 j = rc.joints[h.joint]
                 s.add_joint_hold(h.name, h.joint, j.to_kernel(h.target_value), h.stiffness, h.damping,
                                  h.release_time)
+    # The grasp rule lives in the kernel: the object between the finger and the support groups.
+    groups = {g: rc.contact_group(g) for g in ("finger", "support") if rc.contact_group(g)}
+    s.set_grasp_rule(rc.metrics.object, groups, contact_force_threshold=rc.static.min_contact_force,
+                     net_force_ratio=rc.static.max_net_force_ratio)
     return s
 
 

@@ -1,0 +1,45 @@
+// What "a grasp" means, in one place: a rule that is part of the model (ModelSpec::grasp)
+// and one evaluation of it at a state. Solvers select and report by it; Python only reads
+// its verdicts.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace orthograsp {
+
+class Model;
+
+// A named set of contact pairs (e.g. "finger": PP, IP, DP).
+struct GraspGroup {
+  std::string name;
+  std::vector<std::string> contacts;
+};
+
+struct GraspRule {
+  std::string object_body;                  // empty: no object declared, no grasp evaluation
+  std::vector<GraspGroup> required_groups;  // a grasp needs >= 1 touching contact in EVERY group
+  double contact_force_threshold = 0.5;     // N: a contact "touches" above this normal force
+  double net_force_ratio = 1e-2;            // |net contact force on object| <= ratio * F_hold
+};
+
+enum class GraspVerdict { Holds, NoObjectDeclared, NothingTouches, MissingGroup, Unbalanced };
+
+struct GraspEvaluation {
+  GraspVerdict verdict = GraspVerdict::NoObjectDeclared;
+  bool holds = false;
+  double hold_force = 0.0;  // N: F_hold = sum of normal forces of the contacts on the object body
+  Eigen::Vector2d net_force = Eigen::Vector2d::Zero();  // N: net contact force (normal + tangential) on the object
+  std::vector<std::string> touching;        // contacts on the object above the threshold, model order
+  std::vector<std::string> missing_groups;  // required groups without a touching contact
+  std::string explanation;                  // names the groups and contacts
+};
+
+const char* grasp_verdict_name(GraspVerdict v);  // "holds", "no_object_declared", ...
+
+// The rule at (t, q), with zero velocity (contact forces are elastic only). Throws
+// std::invalid_argument when q has the wrong size or is not finite.
+GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q);
+
+}  // namespace orthograsp

@@ -1,0 +1,173 @@
+// The grasp rule (grasp.hpp) on an analytic case: a free disk of radius R between a
+// ground floor (y = 0) and a ground ceiling (y = H), Hertz contacts F = K delta^n, placed
+// by hand (no solver), so every force is known in closed form:
+//   floor indentation d1 = R - y, ceiling indentation d2 = y + R - H,
+//   F_hold = K (d1^n + d2^n), net force on the disk (0, K (d1^n - d2^n)).
+// Also: the object on the segment side (forces reversed), each verdict, and the checks at
+// Model build naming the culprit.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "check.hpp"
+#include "models.hpp"
+#include "orthograsp/grasp.hpp"
+#include "orthograsp/kernel.hpp"
+
+using namespace orthograsp;
+using fixtures::pt;
+
+namespace {
+
+constexpr double kR = 0.02, kK = 1e8, kN = 1.5;
+
+ContactSpec hertz(const std::string& name, const std::string& circle, const std::string& segment) {
+  ContactSpec c;
+  c.name = name;
+  c.circle = circle;
+  c.segment = segment;
+  c.law.type = ContactLawType::Hertz;
+  c.law.stiffness = kK;
+  c.law.exponent = kN;
+  return c;
+}
+
+// Disk between floor and ceiling; the ceiling at height H.
+ModelSpec disk_between(double H) {
+  ModelSpec s;
+  s.name = "disk_between";
+  s.bodies = {{"disk", 0.05, 1e-5, {0, 0}}};
+  s.shapes = {ShapeSpec{"floor", "ground", ShapeType::Segment, {-0.1, 0.0}, {0.1, 0.0}, 0},
+              ShapeSpec{"ceiling", "ground", ShapeType::Segment, {0.1, H}, {-0.1, H}, 0},
+              ShapeSpec{"rim", "disk", ShapeType::Circle, {0, 0}, {0, 0}, kR}};
+  s.contacts = {hertz("bottom", "rim", "floor"), hertz("top", "rim", "ceiling")};
+  s.grasp.object_body = "disk";
+  s.grasp.required_groups = {{"lower", {"bottom"}}, {"upper", {"top"}}};
+  return s;
+}
+
+Eigen::VectorXd at(double y) { return Eigen::Vector3d(0.0, y, 0.0); }
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+TEST_CASE(balanced_disk_holds_with_the_analytic_hold_force) {
+  const double d = 1e-4, H = 2 * kR - 2 * d;
+  const Model m(disk_between(H));
+  const GraspEvaluation e = evaluate_grasp(m, kInf, at(kR - d));
+  const double f = kK * std::pow(d, kN);  // 100 N per contact
+  CHECK(e.verdict == GraspVerdict::Holds);
+  CHECK(e.holds);
+  CHECK(rel(e.hold_force, 2 * f) <= 1e-9);
+  CHECK(e.net_force.norm() <= 1e-9 * f);
+  CHECK(e.touching.size() == 2 && e.touching[0] == "bottom" && e.touching[1] == "top");
+  CHECK(e.missing_groups.empty());
+  CHECK(e.explanation.find("bottom") != std::string::npos);
+}
+
+TEST_CASE(unequal_indentations_are_unbalanced_with_the_analytic_net_force) {
+  const double d1 = 1.2e-4, d2 = 0.8e-4, H = 2 * kR - d1 - d2;
+  const Model m(disk_between(H));
+  const GraspEvaluation e = evaluate_grasp(m, kInf, at(kR - d1));
+  const double f1 = kK * std::pow(d1, kN), f2 = kK * std::pow(d2, kN);
+  CHECK(e.verdict == GraspVerdict::Unbalanced);
+  CHECK(!e.holds);
+  CHECK(rel(e.hold_force, f1 + f2) <= 1e-9);
+  CHECK(std::abs(e.net_force.x()) <= 1e-9 * f1);
+  CHECK(rel(e.net_force.y(), f1 - f2) <= 1e-9);
+  // A ratio above |net| / F_hold accepts the same state.
+  ModelSpec s = disk_between(H);
+  s.grasp.net_force_ratio = 1.01 * (f1 - f2) / (f1 + f2);
+  CHECK(evaluate_grasp(Model(s), kInf, at(kR - d1)).holds);
+  s.grasp.net_force_ratio = 0.99 * (f1 - f2) / (f1 + f2);
+  CHECK(evaluate_grasp(Model(s), kInf, at(kR - d1)).verdict == GraspVerdict::Unbalanced);
+}
+
+TEST_CASE(missing_group_and_nothing_touches) {
+  const Model m(disk_between(2 * kR + 0.01));  // ceiling out of reach
+  const GraspEvaluation one = evaluate_grasp(m, kInf, at(kR - 1e-4));
+  CHECK(one.verdict == GraspVerdict::MissingGroup);
+  CHECK(one.missing_groups.size() == 1 && one.missing_groups[0] == "upper");
+  CHECK(one.explanation.find("upper") != std::string::npos);
+  const GraspEvaluation none = evaluate_grasp(m, kInf, at(kR + 0.001));
+  CHECK(none.verdict == GraspVerdict::NothingTouches);
+  CHECK(none.hold_force == 0.0 && none.touching.empty());
+  // Below the threshold a contact does not touch: F = K d^n = 0.4 N < 0.5 N.
+  const double d = std::pow(0.4 / kK, 1.0 / kN);
+  const GraspEvaluation light = evaluate_grasp(m, kInf, at(kR - d));
+  CHECK(light.verdict == GraspVerdict::NothingTouches);
+  CHECK(rel(light.hold_force, 0.4) <= 1e-9);
+}
+
+TEST_CASE(object_on_the_segment_side_gets_the_reversed_force) {
+  // A ground pin (circle) pushes up on a free plate's lower edge (a segment).
+  ModelSpec s;
+  s.name = "plate";
+  s.bodies = {{"plate", 0.05, 1e-5, {0, 0}}};
+  s.shapes = {ShapeSpec{"pin", "ground", ShapeType::Circle, {0, 0}, {0, 0}, kR},
+              ShapeSpec{"edge", "plate", ShapeType::Segment, {0.05, 0.0}, {-0.05, 0.0}, 0}};
+  s.contacts = {hertz("pin_edge", "pin", "edge")};
+  s.grasp.object_body = "plate";
+  const Model m(s);
+  const double d = 1e-4;
+  const GraspEvaluation e = evaluate_grasp(m, kInf, Eigen::Vector3d(0.0, kR - d, 0.0));
+  const double f = kK * std::pow(d, kN);
+  CHECK(rel(e.hold_force, f) <= 1e-9);
+  CHECK(rel(e.net_force.y(), f) <= 1e-9);  // the plate is pushed up
+  CHECK(e.verdict == GraspVerdict::Unbalanced);  // nothing balances it
+}
+
+TEST_CASE(no_rule_means_no_object_declared) {
+  ModelSpec s = disk_between(2 * kR - 2e-4);
+  s.grasp = GraspRule{};
+  const GraspEvaluation e = evaluate_grasp(Model(s), kInf, at(kR - 1e-4));
+  CHECK(e.verdict == GraspVerdict::NoObjectDeclared);
+  CHECK(!e.holds);
+  CHECK_THROWS(evaluate_grasp(Model(s), kInf, Eigen::Vector2d(0, 0)), std::invalid_argument);
+}
+
+bool rejects(const ModelSpec& s, const std::string& named) {
+  try {
+    Model m(s);
+  } catch (const ModelError& e) {
+    return std::string(e.what()).find(named) != std::string::npos;
+  }
+  return false;
+}
+
+TEST_CASE(bad_rules_are_rejected_naming_the_element) {
+  ModelSpec s = disk_between(0.05);
+  s.grasp.required_groups[1].contacts = {"nowhere"};
+  CHECK(rejects(s, "nowhere"));
+  s = disk_between(0.05);
+  s.grasp.object_body = "hand";
+  CHECK(rejects(s, "hand"));
+  s = disk_between(0.05);
+  s.grasp.object_body = "ground";
+  CHECK(rejects(s, "ground"));
+  s = disk_between(0.05);
+  s.grasp.required_groups.push_back({"lower", {"top"}});
+  CHECK(rejects(s, "lower"));
+  s = disk_between(0.05);
+  s.grasp.required_groups[0].contacts = {};
+  CHECK(rejects(s, "lower"));
+  s = disk_between(0.05);
+  s.grasp.contact_force_threshold = std::nan("");
+  CHECK(rejects(s, "contact_force_threshold"));
+  s = disk_between(0.05);
+  s.grasp.net_force_ratio = -1.0;
+  CHECK(rejects(s, "net_force_ratio"));
+  // A contact that does not involve the object.
+  s = disk_between(0.05);
+  s.bodies.push_back({"other", 0.05, 1e-5, {0, 0}});
+  s.shapes.push_back(ShapeSpec{"other_rim", "other", ShapeType::Circle, {0, 0}, {0, 0}, kR});
+  s.contacts.push_back(hertz("other_floor", "other_rim", "floor"));
+  s.grasp.required_groups[0].contacts.push_back("other_floor");
+  CHECK(rejects(s, "other_floor"));
+  s = disk_between(0.05);
+  s.grasp.object_body.clear();
+  CHECK(rejects(s, "no object body"));
+}
+
+}  // namespace
+
+TEST_MAIN()
