@@ -11,7 +11,7 @@ endif()
 option(ORTHOGRASP_BUILD_TESTS "Build the C++ unit tests (ctest)" ON)
 option(ORTHOGRASP_BUILD_PYTHON "Build the pybind11 module orthograsp._core" ON)
 
-# --- Debian system libraries (see ../shared/design/TOOLCHAIN.md) -------------
+# --- Debian system libraries (scripts/setup.sh installs them) -------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense
                                           sunmatrixsparse sunlinsolklu)

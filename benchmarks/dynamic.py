@@ -230,7 +230,7 @@ def main():
             o.t_end = 5.0
             run(f"disk {'spring' if pressed else 'drop'} K={K:.0e}", *disk(K, pressed), o)
     for K in (1e5, 1e9):
-        o = og.DynamicOptions()  # the study's settle criteria (CONCEPT.md section 7)
+        o = og.DynamicOptions()  # the study's settle criteria (docs/exemplary_concept.md section 7)
         o.settle_kinetic_energy = 1e-9
         o.settle_speed = 1e-4
         o.settle_window = 0.05

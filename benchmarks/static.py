@@ -1,6 +1,6 @@
 """Static solver timings (prints only; nothing here asserts a time).
 
-* the exemplary hand case (CONCEPT.md §6: its start grid, K_c continuation, object spin
+* the exemplary hand case (docs/exemplary_concept.md §6: its start grid, K_c continuation, object spin
   fixed) per backend, Ipopt with the exact Hessian and with L-BFGS, and per multistart
   size (the first k starts of the grid);
 * a small four-bar (9 coordinates) single solve, to show the per-call floor.

@@ -3,6 +3,11 @@
 A planar constrained multibody kernel in C++ (``orthograsp._core``) with a static model
 (potential energy minimised under constraints) and a dynamic model (constrained equations
 of motion integrated with SUNDIALS IDA). SI units throughout the kernel.
+
+>>> import orthograsp as og
+>>> concept = og.load_concept("exemplary", {"L_T_mm": 40})
+>>> result = og.evaluate(concept, "static")       # a CaseResult: metrics, checks, grasp, flags
+>>> result.row()["F_hold_N"]
 """
 import os as _os
 
@@ -13,5 +18,7 @@ if _os.environ.get("ORTHOGRASP_CORE_PATH"):
 
 from ._core import *  # noqa: F401,F403,E402
 from ._core import AssemblyError, Model, ModelError, ModelSpec  # noqa: E402
+from .concepts import Concept, ConceptError, load_concept  # noqa: E402
+from .engine import CaseResult, Flag, FlagKind, evaluate  # noqa: E402
 
 __version__ = "0.1.0"

@@ -8,12 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 from typing import List, Optional
-
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 __all__ = ["main", "parse_sets"]
 
@@ -41,7 +38,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = p.add_subparsers(dest="command", required=True)
 
-    s = sub.add_parser("study", help="run the paper's 3x3 study (L_T x D_obj, static and dynamic models)")
+    s = sub.add_parser("study", help="run a concept's [study] (its grid x its series; default: the paper's 3x3 study "
+                                     "of the exemplary concept)")
     s.add_argument("--out", default="results/study", help="output directory (default results/study)")
     s.add_argument("--models", default="static,dynamic",
                    help="comma-separated model kinds or series (static, dynamic, dynamic_stiff)")
@@ -69,7 +67,15 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _use_agg() -> None:
+    """The command line draws into files: matplotlib's non-interactive backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
 def _cmd_study(args) -> int:
+    from . import paper
     from .concepts import load_concept
     from .study import format_table, run_study
 
@@ -77,62 +83,75 @@ def _cmd_study(args) -> int:
         raise CliError("--jobs must be >= 1")
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     concept = load_concept(args.concept)
+    application = paper.PaperStudy() if paper.applies_to(concept) else None
+    _use_agg()
     try:
-        result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress)
+        result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress,
+                           application=application)
     except ValueError as exc:
         raise CliError(str(exc)) from None
     rows = result["rows"]
-    print(format_table(rows))
+    print(format_table(rows, result["columns"]))
     print()
     for line in (result["report"] or "").splitlines():
         if line.startswith("- ") and ("reproduced" in line or "comparison" in line):
             print(line)
-    print(f"\nwritten: {args.out}/results.csv, fig4.png, fig4.svg, configurations.png, REPORT.md")
-    bad = [r for r in rows if r["status"] not in ("converged", "settled")]
+    print(f"\nwritten: {args.out}/" + f", {args.out}/".join(result["written"]))
+    bad = [r for r in rows if r.get("success") != "true"]
     if bad:
+        names = result["columns"][1:result["columns"].index("status")]
         print(f"{len(bad)} of {len(rows)} cases did not succeed: "
-              + ", ".join(f"{r['model']} L_T={r['L_T_mm']} D={r['D_obj_mm']} ({r['status']})" for r in bad),
-              file=sys.stderr)
+              + ", ".join(f"{r['model']} " + " ".join(f"{n}={r[n]}" for n in names) + f" ({r['status']})"
+                          for r in bad), file=sys.stderr)
         return 1
     return 0
 
 
 def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
-    from .solve import compare_with_static, solve_dynamic, solve_static
+    from .engine import compare_with_static, evaluate, static_reference
 
+    if args.out and not args.out.lower().endswith(".png"):
+        raise CliError(f"--out {args.out}: expected a .png file")
     concept = load_concept(args.concept, parse_sets(args.set))
-    built = build(concept, args.model)
-    res = solve_static(built) if args.model == "static" else solve_dynamic(built)
+    res = evaluate(build(concept, args.model), args.model)
     if args.model == "dynamic" and res.success and not args.no_reference:
-        same = concept.with_overrides(contact_stiffness=res.parameters["contact_stiffness"])
-        ref = solve_static(build(same, "static"))
-        flag = compare_with_static(res, ref) if ref.success else "static reference failed: " + ref.status
-        if flag:
+        flag = compare_with_static(res, static_reference(concept, res))
+        if flag is not None:
             res.flags.append(flag)
     if args.out and res.q is not None:
+        _use_agg()
         from .figures import save_configuration
-        save_configuration(built, res.q, args.out, title=f"{args.model}: {res.status}")
+        save_configuration(res.built, res.q, args.out, title=f"{args.model}: {res.status}",
+                           contacts=res.metrics.contacts if res.metrics else None)
     if args.json:
         print(json.dumps(res.to_json(), indent=1, allow_nan=False, default=_json_default))
     else:
-        m = res.metrics
-        print(f"{args.model}: {res.status} ({res.reason}) in {res.solve_time_s:.3f} s")
-        if m is not None:
-            print(f"  F_hold = {m.F_hold_N:.3f} N (finger {m.F_hold_finger_N:.3f} N), F_pull = {m.F_pull_N:.3f} N, "
-                  f"torque ratio = {m.torque_ratio:.4f}, cylinder = {m.cylinder_length_mm:.3f} mm")
-            for c in m.contacts:
-                if c["normal_force_N"] > 0:
-                    print(f"  {c['element']:>5}: F_N = {c['normal_force_N']:.3f} N, F_T = "
-                          f"{c['tangential_force_N']:.3f} N, at ({c['point_mm'][0]:.2f}, {c['point_mm'][1]:.2f}) mm, "
-                          f"indentation {c['indentation_mm']:.4f} mm")
-            print("  joints [deg]: " + ", ".join(f"{k} {v:.2f}" for k, v in m.joint_angles_deg.items()))
-        for f in res.flags:
-            print(f"  flag: {f}")
+        print(_summary(res))
     if not res.success:
-        print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
+        print(f"orthograsp: no success: {res.status}: {res.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def _summary(res) -> str:
+    m = res.metrics
+    lines = [f"{res.model}: {res.status} ({res.reason}) in {res.solve_time_s:.3f} s"]
+    if m is not None:
+        parts = [f"F_hold = {m.F_hold_N:.3f} N"] + [f"{g} {v:.3f} N" for g, v in m.F_hold_groups_N.items()]
+        for label, value, unit in (("F_pull", m.F_pull_N, " N"), ("torque ratio", m.torque_ratio, ""),
+                                   ("stroke", m.cylinder_length_mm, " mm"), ("actuator", m.actuator_force_N, " N")):
+            if value is not None:
+                parts.append(f"{label} = {value:.4g}{unit}")
+        lines.append("  " + ", ".join(parts))
+        for c in m.contacts:
+            if c["normal_force_N"] > 0:
+                lines.append(f"  {c['element']:>5}: F_N = {c['normal_force_N']:.3f} N, F_T = "
+                             f"{c['tangential_force_N']:.3f} N, at ({c['point_mm'][0]:.2f}, {c['point_mm'][1]:.2f}) mm,"
+                             f" indentation {c['indentation_mm']:.4f} mm")
+        lines.append("  joints [deg]: " + ", ".join(f"{k} {v:.2f}" for k, v in m.joint_angles_deg.items()))
+    lines += [f"  flag: {f}" for f in res.flags]
+    return "\n".join(lines)
 
 
 def _json_default(x):
@@ -151,8 +170,11 @@ def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
 
+    if not args.out.lower().endswith(".png"):
+        raise CliError(f"--out {args.out}: expected a .png file")
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
+    _use_agg()
     save_configuration(built, built.q0, args.out, title=f"{concept.name}: start ({args.model} model)")
     print(f"written: {args.out}")
     return 0
@@ -176,14 +198,11 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 def _kind(exc: Exception) -> str:
     from .concepts import ConceptError, GeometryError
-    from .solve import SolverUnavailable
 
     if isinstance(exc, GeometryError):
         return ""
     if isinstance(exc, ConceptError):
         return "concept error: "
-    if isinstance(exc, SolverUnavailable):
-        return "solver unavailable: "
     if isinstance(exc, CliError):
         return ""
     if isinstance(exc, OSError):

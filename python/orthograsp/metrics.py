@@ -1,12 +1,17 @@
-"""Grasp metrics (ARCHITECTURE.md, CONCEPT.md §8) and equilibrium checks. SI inside.
+"""Grasp metrics and equilibrium checks of one state. SI inside.
 
-* F_hold   = sum of the normal contact forces on the object over all contacts;
-* F_finger = the same over the finger contacts (group "finger": PP, IP, DP);
-* F_pull   = mu_pull * F_hold (mu_pull = 0.12, the paper's measured friction);
-* torque ratio = M_PIP / M_MCP: M_MCP is the moment about the MCP joint of all finger
-  contact forces acting on the hand, M_PIP the moment about the PIP joint of the
-  contact forces on the phalanges distal of it (IP, DP); both positive in the joint's
-  extension sense (the torque the joint has to resist).
+Which metrics exist follows the concept's [roles] (docs/concept_schema.md); a metric whose
+role is not declared is None (omitted from rows and JSON):
+
+* F_hold   = the kernel's grasp evaluation: the sum of the normal contact forces on the object;
+* F_hold per grasp group (e.g. "finger") = the same over that group's contacts;
+* F_pull   = mu_pull * F_hold (roles.pull_friction_coefficient);
+* torque ratio = M_PIP / M_MCP (roles.mcp_joint, pip_joint): M_MCP is the moment about the
+  MCP joint of the forces of roles.mcp_contacts acting on the hand, M_PIP the moment about
+  the PIP joint of those of roles.pip_contacts; both positive in the joint's extension
+  sense (the torque the joint has to resist);
+* cylinder_length_mm = the reported coordinate of roles.stroke_joint; actuator_force_N =
+  the force of roles.actuator.
 
 The pure functions (:func:`hold_forces`, :func:`moment_about`, :func:`torque_ratio`)
 work on :class:`ContactData` and can be checked by hand; :func:`grasp_metrics` applies
@@ -35,7 +40,7 @@ class ContactData:
     at `point`."""
 
     element: str
-    group: str  # "finger" or "support"
+    group: str  # the grasp group of the contact ("" if in none)
     point: np.ndarray
     normal: np.ndarray
     normal_force: float
@@ -50,12 +55,10 @@ class ContactData:
         return -self.force_on_object()
 
 
-def hold_forces(contacts: Iterable[ContactData]) -> Dict[str, float]:
-    """F_hold (all contacts) and F_finger (group "finger"), N."""
+def hold_forces(contacts: Iterable[ContactData], groups: Sequence[str]) -> Dict[str, float]:
+    """The normal force on the object per grasp group, N."""
     contacts = list(contacts)
-    total = float(sum(c.normal_force for c in contacts))
-    finger = float(sum(c.normal_force for c in contacts if c.group == "finger"))
-    return {"F_hold": total, "F_finger": finger}
+    return {g: float(sum(c.normal_force for c in contacts if c.group == g)) for g in groups}
 
 
 def moment_about(centre: Sequence[float], contacts: Iterable[ContactData], extension_sign: float) -> float:
@@ -70,40 +73,39 @@ def moment_about(centre: Sequence[float], contacts: Iterable[ContactData], exten
     return extension_sign * total
 
 
-def torque_ratio(mcp_centre, pip_centre, contacts: Iterable[ContactData], pip_elements: Sequence[str],
-                 extension_sign: float) -> Dict[str, float]:
-    """M_MCP (finger contacts about the MCP), M_PIP (pip_elements about the PIP) and their
+def torque_ratio(mcp_centre, pip_centre, contacts: Iterable[ContactData], mcp_elements: Sequence[str],
+                 pip_elements: Sequence[str], extension_sign: float) -> Dict[str, float]:
+    """M_MCP (mcp_elements about the MCP), M_PIP (pip_elements about the PIP) and their
     ratio (NaN when M_MCP is 0)."""
-    finger = [c for c in contacts if c.group == "finger"]
-    m_mcp = moment_about(mcp_centre, finger, extension_sign)
-    m_pip = moment_about(pip_centre, [c for c in finger if c.element in pip_elements], extension_sign)
+    contacts = list(contacts)
+    m_mcp = moment_about(mcp_centre, [c for c in contacts if c.element in mcp_elements], extension_sign)
+    m_pip = moment_about(pip_centre, [c for c in contacts if c.element in pip_elements], extension_sign)
     ratio = m_pip / m_mcp if m_mcp != 0.0 else math.nan
     return {"M_MCP": m_mcp, "M_PIP": m_pip, "ratio": ratio}
 
 
 def contact_data(rc, reports) -> List[ContactData]:
     """ContactData from kernel ContactReports, named and grouped as in the concept."""
-    out = []
-    for r in reports:
-        c = rc.contacts[r.name]
-        out.append(ContactData(r.name, c.group, np.array(r.point), np.array(r.normal), float(r.normal_force),
-                               np.array(r.tangent), float(r.tangential_force), float(r.indentation)))
-    return out
+    group_of = {c: g for g, names in rc.grasp.groups.items() for c in names}
+    return [ContactData(r.name, group_of.get(r.name, ""), np.array(r.point), np.array(r.normal),
+                        float(r.normal_force), np.array(r.tangent), float(r.tangential_force), float(r.indentation))
+            for r in reports]
 
 
 @dataclass
 class GraspMetrics:
-    F_hold_N: float
-    F_hold_finger_N: float
-    F_pull_N: float
-    torque_ratio: float
-    M_MCP_Nm: float
-    M_PIP_Nm: float
-    touching: List[str]  # elements whose normal force exceeds the touch threshold
-    contacts: List[dict]  # per element: normal/tangential force (N), point and indentation (mm)
-    joint_angles_deg: Dict[str, float]  # revolute joints, reported (flexion) convention
-    cylinder_length_mm: float
-    net_object_force_N: float
+    F_hold_N: float  # the kernel's grasp evaluation
+    F_hold_groups_N: Dict[str, float]  # per grasp group
+    touching: List[str]  # contacts above the grasp rule's threshold (the kernel's evaluation)
+    contacts: List[dict]  # per contact: normal/tangential force (N), point and indentation (mm)
+    joint_angles_deg: Dict[str, float]  # revolute joints, reported convention
+    net_object_force_N: float  # |net contact force on the object| (the kernel's evaluation)
+    F_pull_N: Optional[float] = None  # roles.pull_friction_coefficient
+    torque_ratio: Optional[float] = None  # roles.mcp_joint + pip_joint
+    M_MCP_Nm: Optional[float] = None
+    M_PIP_Nm: Optional[float] = None
+    cylinder_length_mm: Optional[float] = None  # roles.stroke_joint
+    actuator_force_N: Optional[float] = None  # roles.actuator
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -113,35 +115,40 @@ def _joint_centre(model, rc, q, joint: str) -> np.ndarray:
     return np.asarray(_core.point_position(model, q, rc.joints[joint].a))
 
 
-def grasp_metrics(rc, model, q: np.ndarray, t: float = math.inf, v: Optional[np.ndarray] = None,
-                  touch_threshold: Optional[float] = None) -> GraspMetrics:
-    """All metrics of a configuration (static: v = None; dynamic: the final v)."""
+def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[np.ndarray] = None) -> GraspMetrics:
+    """The metrics of a configuration (static: v = None; dynamic: the final v), from the
+    kernel's contact reports and its grasp evaluation `grasp` at the same state."""
     q = np.asarray(q, dtype=float)
-    t_eval = 1e9 if not math.isfinite(t) else t
-    reports = _core.contact_reports(model, t_eval, q, v) if v is not None else _core.contact_reports(model, t_eval, q)
+    reports = _core.contact_reports(model, t, q, v) if v is not None else _core.contact_reports(model, t, q)
     cd = contact_data(rc, reports)
-    hf = hold_forces(cd)
-    met = rc.metrics
-    ext = -rc.joints[met.mcp_joint].sign  # flexion = sign * coordinate; extension is the opposite sense
-    tr = torque_ratio(_joint_centre(model, rc, q, met.mcp_joint), _joint_centre(model, rc, q, met.pip_joint), cd,
-                      met.pip_contacts, ext)
-    threshold = rc.static.min_contact_force if touch_threshold is None else touch_threshold
+    ro = rc.roles
     jc = np.asarray(_core.joint_coordinates(model, q))
-    angles = {}
-    for name, j in rc.joints.items():
-        if j.type == "revolute":
-            angles[name] = math.degrees(j.from_kernel(jc[model.joint_index(name)]))
-    cyl = rc.joints[met.cylinder_joint].from_kernel(jc[model.joint_index(met.cylinder_joint)])
-    net = np.sum([c.force_on_object() for c in cd], axis=0) if cd else np.zeros(2)
+    angles = {name: math.degrees(j.from_kernel(jc[model.joint_index(name)]))
+              for name, j in rc.joints.items() if j.type == "revolute"}
     contacts = [{"element": c.element, "group": c.group, "normal_force_N": c.normal_force,
                  "tangential_force_N": c.tangential_force, "point_mm": [1e3 * c.point[0], 1e3 * c.point[1]],
-                 "indentation_mm": 1e3 * c.indentation} for c in cd]
-    return GraspMetrics(hf["F_hold"], hf["F_finger"], met.pull_friction_coefficient * hf["F_hold"], tr["ratio"],
-                        tr["M_MCP"], tr["M_PIP"], [c.element for c in cd if c.normal_force > threshold], contacts,
-                        angles, 1e3 * cyl, float(np.linalg.norm(net)))
+                 "indentation_mm": 1e3 * c.indentation,
+                 "force_on_object_N": [float(x) for x in c.force_on_object()]} for c in cd]
+    f_hold = float(grasp["hold_force_N"])
+    out = GraspMetrics(f_hold, hold_forces(cd, list(rc.grasp.groups)), list(grasp["touching"]), contacts, angles,
+                       float(np.linalg.norm(grasp["net_force_N"])))
+    if ro.pull_friction_coefficient is not None:
+        out.F_pull_N = ro.pull_friction_coefficient * f_hold
+    if ro.has_torque_ratio:
+        ext = -rc.joints[ro.mcp_joint].sign  # flexion = sign * coordinate; extension is the opposite sense
+        mcp_contacts = ro.mcp_contacts or [c for c in rc.contacts if c not in ro.pip_contacts]
+        tr = torque_ratio(_joint_centre(model, rc, q, ro.mcp_joint), _joint_centre(model, rc, q, ro.pip_joint), cd,
+                          mcp_contacts, ro.pip_contacts, ext)
+        out.torque_ratio, out.M_MCP_Nm, out.M_PIP_Nm = tr["ratio"], tr["M_MCP"], tr["M_PIP"]
+    if ro.stroke_joint:
+        j = rc.joints[ro.stroke_joint]
+        out.cylinder_length_mm = 1e3 * j.from_kernel(jc[model.joint_index(j.name)])
+    if ro.actuator:
+        out.actuator_force_N = rc.actuators[ro.actuator].force
+    return out
 
 
-# ---- equilibrium checks (CONCEPT.md §8) ------------------------------------------------------
+# ---- equilibrium checks (docs/formulation.md) ------------------------------------------------------
 def virtual_displacements(rc, model, q: np.ndarray, independent: Sequence[str]) -> Dict[str, np.ndarray]:
     """For each independent coordinate (a joint name, or 'body.x|y|phi'), the admissible
     virtual displacement dq (Phi_q dq = 0) with unit change of that coordinate and the
@@ -197,15 +204,15 @@ class EquilibriumChecks:
         return asdict(self)
 
 
-def equilibrium_checks(rc, model, q: np.ndarray, t: float = math.inf,
+def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = math.inf,
                        independent: Optional[Sequence[str]] = None) -> EquilibriumChecks:
-    """Net object force, per-coordinate virtual work balance (actuator + springs + contacts
+    """Net object force (from the kernel's grasp evaluation `grasp`), per-coordinate virtual work balance (actuator + springs + contacts
     = 0 for every admissible virtual displacement; in the dynamic model a joint pressed
     into its stiff stop adds the stop's work to the springs'), closure. Friction and
     damping are excluded (they vanish at rest); holds are assumed released (t after them)."""
     q = np.asarray(q, dtype=float)
     t_eval = 1e9 if not math.isfinite(t) else t
-    obj = rc.metrics.object
+    obj = rc.roles.object
     if independent is None:
         independent = list(rc.start.joints) + [f"{obj}.x", f"{obj}.y", f"{obj}.phi"]
     dqs = virtual_displacements(rc, model, q, independent)
@@ -213,8 +220,6 @@ def equilibrium_checks(rc, model, q: np.ndarray, t: float = math.inf,
     jc = np.asarray(_core.joint_coordinates(model, q))
     grad = np.asarray(_core.potential_gradient(model, t_eval, q))
     shapes = rc.shapes
-    f_hold = sum(r.normal_force for r in reports)
-    net = np.sum([r.normal_force * np.asarray(r.normal) for r in reports], axis=0)
     terms = {}
     sizes = {}
     for name, dq in dqs.items():
@@ -276,5 +281,7 @@ def equilibrium_checks(rc, model, q: np.ndarray, t: float = math.inf,
         if abs(w_act) > floor:
             worst_act = max(worst_act, abs(residual) / abs(w_act))
     closure = float(np.max(np.abs(_core.constraint_residual(model, q)))) if model.num_constraints else 0.0
-    return EquilibriumChecks(float(np.linalg.norm(net)) / f_hold if f_hold > 0 else math.inf, vw, worst_act,
+    f_hold = float(grasp["hold_force_N"])  # the kernel's grasp evaluation at q
+    net = float(np.linalg.norm(grasp["net_force_N"]))
+    return EquilibriumChecks(net / f_hold if f_hold > 0 else math.inf, vw, worst_act,
                              worst_all, worst_grad, closure)

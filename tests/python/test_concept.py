@@ -1,4 +1,4 @@
-"""Concept files: the exemplary geometry against CONCEPT.md's numbers, derived geometry
+"""Concept files: the exemplary geometry against the numbers of docs/exemplary_concept.md, derived geometry
 following parameters, unit conversion, and the loader's validation messages."""
 import math
 from importlib import resources
@@ -26,13 +26,13 @@ def variant(tmp_path, old, new, name="variant.toml"):
     return p
 
 
-# ---- CONCEPT.md checks ---------------------------------------------------------------------------
+# ---- docs/exemplary_concept.md checks ------------------------------------------------------------------------
 @pytest.mark.parametrize("lt, length_mm, crank_mm", [(40, 78.88, 29.15), (50, 75.89, 38.08), (60, 75.45, 47.43)])
 def test_rest_posture_cylinder_length_and_crank(lt, length_mm, crank_mm):
     b = build(exemplary(L_T_mm=lt), "static")
     m, q = b.model, b.q0
     L = og.joint_coordinates(m, q)[m.joint_index("cylinder")]
-    assert 1e3 * L == pytest.approx(length_mm, abs=0.006)  # CONCEPT.md gives 2 decimals
+    assert 1e3 * L == pytest.approx(length_mm, abs=0.006)  # the document gives 2 decimals
     # |P1 - H| is the cylinder length (the prismatic joint keeps P1 on the barrel axis)
     H, P1 = og.point_position(m, q, "ground/H"), og.point_position(m, q, "rod/P1")
     assert np.linalg.norm(P1 - H) == pytest.approx(L, rel=1e-12)
@@ -56,7 +56,7 @@ def test_rest_posture_angles_thumb_tip_and_branch():
     assert tip == pytest.approx([-8.1, -93.3], abs=0.05)
     T1 = 1e3 * og.point_position(m, q, "tPP/T1")
     assert T1 == pytest.approx([-38.7, -80.9], abs=0.05)
-    # CONCEPT.md §3 (L_T = 50): sin(C->P2, P2->Q) = -0.996, sin(PIP->Q, Q->P2) = +0.994
+    # docs/exemplary_concept.md §3 (L_T = 50): sin(C->P2, P2->Q) = -0.996, sin(PIP->Q, Q->P2) = +0.994
     h = dict(zip(m.inequality_names, og.inequality_values(m, q)))
     assert h["branch_ternary"] == pytest.approx(-0.996, abs=6e-4)
     assert h["branch_IP"] == pytest.approx(0.994, abs=6e-4)

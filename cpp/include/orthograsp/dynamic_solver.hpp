@@ -55,7 +55,7 @@ struct DynamicOptions {
   double rtol = 1e-6;                 // relative tolerance (q and v)
   double atol_q = 1e-9;               // m or rad
   double atol_v = 1e-7;               // m/s or rad/s
-  double atol_algebraic = 1e-4;       // lambda (N, N m) and mu: looser, see TOOLCHAIN.md
+  double atol_algebraic = 1e-4;       // lambda (N, N m) and mu: looser: algebraic, recomputed from the final state
   int max_order = 5;                  // BDF order cap, 1..5
   double max_step = 0.0;              // s, 0 = no limit
   double initial_step = 0.0;          // s, 0 = IDA's estimate (after every restart)

@@ -16,5 +16,5 @@ __all__ = ["ExpressionError", "evaluate", "MODEL_KINDS", "UNITS", "Concept", "Co
 
 
 def exemplary(**overrides) -> Concept:
-    """The shipped exemplary hydraulic orthosis (CONCEPT.md), with parameter overrides."""
+    """The shipped exemplary hydraulic orthosis (docs/exemplary_concept.md), with parameter overrides."""
     return load_concept("exemplary", overrides)

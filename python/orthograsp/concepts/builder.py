@@ -80,6 +80,10 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
                 j = rc.joints[h.joint]
                 s.add_joint_hold(h.name, h.joint, j.to_kernel(h.target_value), h.stiffness, h.damping,
                                  h.release_time)
+    g = rc.grasp  # the kernel decides what a grasp is; unset thresholds keep the kernel's defaults
+    rule = {k: v for k, v in (("contact_force_threshold", g.min_contact_force),
+                              ("net_force_ratio", g.max_net_force_ratio)) if v is not None}
+    s.set_grasp_rule(rc.roles.object, dict(g.groups), **rule)
     return s
 
 
@@ -95,7 +99,7 @@ def initial_guess(rc: Resolved, model: "_core.Model") -> np.ndarray:
     guesses (unknown joint coordinates 0); loops are left open for the assembly to close."""
     pose: Dict[str, Tuple[np.ndarray, float]] = {"ground": (np.zeros(2), 0.0)}
     values = {**rc.start.guess, **rc.start.joints}
-    obj = rc.metrics.object
+    obj = rc.roles.object
     pose[obj] = (np.array(rc.start.object, dtype=float), 0.0)
 
     def local(ref: str) -> np.ndarray:
@@ -148,7 +152,7 @@ def start_state(rc: Resolved, model: "_core.Model") -> np.ndarray:
     loops closed from the guess; checked against the joint limits and inequalities."""
     guess = initial_guess(rc, model)
     joints = {name: rc.joints[name].to_kernel(v) for name, v in rc.start.joints.items()}
-    obj = rc.metrics.object
+    obj = rc.roles.object
     bodies = {f"{obj}.x": rc.start.object[0], f"{obj}.y": rc.start.object[1], f"{obj}.phi": 0.0}
     try:
         q = np.asarray(_core.assemble(model, guess, joints=joints, bodies=bodies))
@@ -189,4 +193,5 @@ class Built:
 
 
 def build(concept, kind: str = "static") -> Built:
+    """Resolve `concept` for `kind` and build it (one resolution, one model)."""
     return Built(concept.resolve(kind))

@@ -12,6 +12,7 @@ file, the field path (e.g. ``joints.mcp.lower``) and the reason.
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -20,7 +21,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from .expressions import ExpressionError, check_identifier, evaluate
 
-__all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
+__all__ = ["ConceptError", "Concept", "Resolved", "RRoles", "RGrasp", "BODY_ROLES", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
 
 MODEL_KINDS = ("static", "dynamic")
 
@@ -57,9 +58,14 @@ DIMENSIONLESS = "1"
 
 
 # ---- resolved description (SI) ---------------------------------------------------------------
+BODY_ROLES = ("hand", "orthosis", "object", "ground")
+
+
 @dataclass
 class RBody:
     name: str
+    role: str = ""  # "", or one of BODY_ROLES (drawing colours and report texts)
+    colour: str = ""  # "#rrggbb" or "" (the role's colour)
     mass: float = 0.0
     inertia: float = 0.0
     com: Tuple[float, float] = (0.0, 0.0)
@@ -133,7 +139,6 @@ class RContact:
     name: str
     circle: str
     segment: str
-    group: str
     law: str
     stiffness: float
     exponent: float
@@ -179,41 +184,63 @@ class RStart:
 
 
 @dataclass
-class RMetrics:
-    object: str
-    mcp_joint: str
-    pip_joint: str
-    pip_contacts: List[str]
-    actuator: str
-    cylinder_joint: str
-    pull_friction_coefficient: float
+class RRoles:
+    """What the concept's names mean to the engine ([roles]); optional roles are "" / []."""
+
+    object: str  # the free object body
+    contact_stiffness: str = ""  # parameter a series may override (K_c)
+    contact_exponent: str = ""  # parameter (n)
+    actuator: str = ""  # actuator -> actuator_force_N
+    stroke_joint: str = ""  # prismatic joint -> cylinder_length_mm
+    mcp_joint: str = ""  # revolute; with pip_joint -> torque_ratio
+    pip_joint: str = ""
+    mcp_contacts: List[str] = field(default_factory=list)  # contacts loading the MCP (default: all but pip's)
+    pip_contacts: List[str] = field(default_factory=list)  # contacts distal of the PIP
+    pull_friction_coefficient: Optional[float] = None  # F_pull = mu F_hold (None: no F_pull)
+
+    @property
+    def has_torque_ratio(self) -> bool:
+        return bool(self.mcp_joint and self.pip_joint)
+
+
+@dataclass
+class RGrasp:
+    """The grasp rule ([grasp]) handed to the kernel (spec.set_grasp_rule); the kernel decides."""
+
+    groups: Dict[str, List[str]]  # group -> contacts; a grasp touches in every group
+    min_contact_force: Optional[float] = None  # N; None: the kernel's default
+    max_net_force_ratio: Optional[float] = None  # None: the kernel's default
 
 
 @dataclass
 class RStatic:
-    backend: str
+    backend: Optional[str]  # None: the kernel's default
     continuation: List[float]
     fixed: List[str]
     tolerance: Optional[float]  # None: the solver's default
     kkt_tolerance: Optional[float]
     constraint_tolerance: Optional[float]
-    starts: List[Tuple[float, float]]  # object centres, m
-    min_contact_force: float
-    max_net_force_ratio: float
-    closure_tolerance: float
+    starts: List[Tuple[float, float]]  # object centres, m (the grid placed at [start].object)
 
 
 @dataclass
 class RDynamic:
-    t_end: float
-    settle_kinetic_energy: float
-    settle_speed: float
-    settle_window: float
-    rtol: float
-    atol: float
-    linear_solver: str  # "klu" (sparse) or "dense"
-    atol_algebraic: float  # absolute tolerance of the multipliers (SI: N, N m)
-    max_retries: int  # re-initialisations after integrator failures
+    """The [dynamic] options given in the file; None = the kernel's default (DynamicOptions)."""
+
+    t_end: Optional[float] = None
+    settle_kinetic_energy: Optional[float] = None
+    settle_speed: Optional[float] = None
+    settle_window: Optional[float] = None
+    rtol: Optional[float] = None
+    atol: Optional[float] = None  # -> DynamicOptions.atol_q
+    linear_solver: Optional[str] = None  # "klu" (sparse) or "dense"
+    atol_algebraic: Optional[float] = None  # absolute tolerance of the multipliers (SI: N, N m)
+    max_retries: Optional[int] = None  # re-initialisations after integrator failures
+
+    def options(self) -> Dict[str, Any]:
+        """The DynamicOptions fields this file sets (kernel names)."""
+        names = {"atol": "atol_q"}
+        return {names.get(k, k): v for k, v in self.__dict__.items() if v is not None}
 
 
 @dataclass
@@ -234,13 +261,18 @@ class Resolved:
     inequalities: Dict[str, RInequality]
     holds: Dict[str, RHold]
     start: RStart
-    metrics: RMetrics
+    roles: RRoles
+    grasp: RGrasp
     static: RStatic
     dynamic: RDynamic
     length_unit: float  # SI factor of the file's length unit (for reports)
 
     def contact_group(self, group: str) -> List[str]:
-        return [c.name for c in self.contacts.values() if c.group == group]
+        return list(self.grasp.groups.get(group, []))
+
+    @property
+    def object(self) -> str:
+        return self.roles.object
 
 
 # ---- the reader: typed access with field paths ------------------------------------------------
@@ -355,7 +387,7 @@ class _Reader:
 
 # ---- the concept ------------------------------------------------------------------------------
 _TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
-              "contact_law", "contacts", "inequalities", "holds", "start", "metrics", "static", "dynamic", "study")
+              "contact_law", "contacts", "inequalities", "holds", "start", "roles", "grasp", "static", "dynamic", "study")
 _LAW_FIELDS = ("law", "stiffness", "exponent", "restitution", "onset_velocity_floor", "friction",
                "transition_velocity")
 _LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
@@ -438,11 +470,13 @@ class Concept:
             _read_holds(r, d.get("holds", {}), joints, check_point)  # validate only
         start = _read_start(r, d.get("start"), (d.get(kind) or {}).get("start") if kind == "dynamic" else None,
                             joints)
-        metrics = _read_metrics(r, d.get("metrics"), bodies, joints, contacts, actuators)
-        static = _read_static(r, d.get("static"), variables, units)
+        roles = _read_roles(r, d.get("roles"), params, bodies, joints, contacts, actuators)
+        grasp = _read_grasp(r, d.get("grasp"), contacts, shapes, roles.object)
+        base_object = start.object if kind == "static" else _read_start(r, d.get("start"), None, joints).object
+        static = _read_static(r, d.get("static"), variables, units, base_object)
         dynamic = _read_dynamic(r, d.get("dynamic"))
         return Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
-                        contacts, inequalities, holds, start, metrics, static, dynamic, units["length"])
+                        contacts, inequalities, holds, start, roles, grasp, static, dynamic, units["length"])
 
     # -- the study section (validated by orthograsp.study) ------------------------------
     @property
@@ -478,6 +512,9 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
         raise ConceptError(where, "", f"malformed TOML: {exc}") from None
     r = _Reader(where, {}, {})
     for key in data:
+        if key == "metrics":
+            raise r.error(key, "replaced by [roles] (object, mcp_joint, pip_joint, pip_contacts, actuator, "
+                               "stroke_joint, pull_friction_coefficient); see docs/concept_schema.md")
         if key not in _TOP_LEVEL:
             raise r.error(key, f"unknown section (allowed: {', '.join(_TOP_LEVEL)})")
     head = r.table(data.get("concept"), "concept")
@@ -556,9 +593,10 @@ def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
             raise r.error(path, "body names must be identifiers")
         b = RBody(name)
         if name == "ground":
-            r.keys(bt, path, ("points", "outline"))
+            r.keys(bt, path, ("points", "outline", "role", "colour"))
         else:
-            r.keys(bt, path, ("mass", "inertia", "length", "com", "points", "outline"), ("mass", "com"))
+            r.keys(bt, path, ("mass", "inertia", "length", "com", "points", "outline", "role", "colour"),
+                   ("mass", "com"))
             b.mass = r.number(bt, "mass", path, "mass", positive=True)
             b.com = r.vec2(bt, "com", path, "length")
             if "inertia" in bt:
@@ -568,6 +606,12 @@ def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
                 b.inertia = b.mass * length**2 / 12.0
             else:
                 raise r.error(f"{path}.inertia", "missing field (give inertia, or length for m*l^2/12)")
+        if "role" in bt:
+            b.role = r.string(bt, "role", path, BODY_ROLES)
+        if "colour" in bt:
+            b.colour = r.string(bt, "colour", path)
+            if not re.fullmatch(r"#[0-9a-fA-F]{6}", b.colour):
+                raise r.error(f"{path}.colour", f"expected '#rrggbb', got {b.colour!r}")
         pts = r.table(bt.get("points", {}), f"{path}.points", required=False)
         for pname, value in pts.items():
             if not pname.isidentifier():
@@ -703,7 +747,9 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
     for name, ct in t.items():
         path = f"contacts.{name}"
         ct = r.table(ct, path)
-        r.keys(ct, path, ("circle", "segment", "group") + _LAW_FIELDS, ("circle", "segment", "group"))
+        if "group" in ct:
+            raise r.error(f"{path}.group", "contact groups moved to [grasp].groups (see docs/concept_schema.md)")
+        r.keys(ct, path, ("circle", "segment") + _LAW_FIELDS, ("circle", "segment"))
         circle, segment = r.string(ct, "circle", path), r.string(ct, "segment", path)
         for key, want in (("circle", circle), ("segment", segment)):
             if want not in shapes:
@@ -712,7 +758,6 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
                 raise r.error(f"{path}.{key}", f"shape '{want}' is a {shapes[want].type}, not a {key}")
         if shapes[circle].body == shapes[segment].body:
             raise r.error(path, "circle and segment are on the same body")
-        group = r.string(ct, "group", path, ("finger", "support"))
         merged = {**base, **ct}
         where = lambda key: path if key in ct else "contact_law"  # noqa: E731
         law = r.string(merged, "law", where("law"), _LAWS, default="hertz")
@@ -728,7 +773,7 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
         mu = r.number(merged, "friction", where("friction"), DIMENSIONLESS, default=0.0, nonnegative=True)
         vt = r.number(merged, "transition_velocity", where("transition_velocity"), "velocity", default=0.01,
                       positive=True)
-        out[name] = RContact(name, circle, segment, group, law, k, n, cr, floor, mu, vt)
+        out[name] = RContact(name, circle, segment, law, k, n, cr, floor, mu, vt)
     if not out:
         raise r.error("contacts", "a concept needs at least one contact")
     return out
@@ -836,26 +881,87 @@ def _read_start(r, table, dyn_table, joints) -> RStart:
     return RStart(js, guess, obj)
 
 
-def _read_metrics(r, table, bodies, joints, contacts, actuators) -> RMetrics:
-    t = r.table(table, "metrics")
-    fields = ("object", "mcp_joint", "pip_joint", "pip_contacts", "actuator", "cylinder_joint",
-              "pull_friction_coefficient")
-    r.keys(t, "metrics", fields, fields)
-    m = RMetrics(r.string(t, "object", "metrics"), r.string(t, "mcp_joint", "metrics"),
-                 r.string(t, "pip_joint", "metrics"), r.strings(t, "pip_contacts", "metrics"),
-                 r.string(t, "actuator", "metrics"), r.string(t, "cylinder_joint", "metrics"),
-                 r.number(t, "pull_friction_coefficient", "metrics", DIMENSIONLESS, nonnegative=True))
-    if m.object not in bodies or m.object == "ground":
-        raise r.error("metrics.object", f"unknown body '{m.object}'")
-    for key in ("mcp_joint", "pip_joint", "cylinder_joint"):
-        if getattr(m, key) not in joints:
-            raise r.error(f"metrics.{key}", f"unknown joint '{getattr(m, key)}'")
-    for c in m.pip_contacts:
-        if c not in contacts:
-            raise r.error("metrics.pip_contacts", f"unknown contact '{c}'")
-    if m.actuator not in actuators:
-        raise r.error("metrics.actuator", f"unknown actuator '{m.actuator}'")
-    return m
+def _read_roles(r, table, params, bodies, joints, contacts, actuators) -> RRoles:
+    """[roles]: what the concept's names mean; each role is type-checked here."""
+    t = r.table(table, "roles")
+    fields = ("object", "contact_stiffness", "contact_exponent", "actuator", "stroke_joint", "mcp_joint",
+              "pip_joint", "mcp_contacts", "pip_contacts", "pull_friction_coefficient")
+    r.keys(t, "roles", fields, ("object",))
+    ro = RRoles(r.string(t, "object", "roles"))
+    if ro.object not in bodies or ro.object == "ground":
+        raise r.error("roles.object", f"unknown body '{ro.object}' (the free object body)")
+    for key in ("contact_stiffness", "contact_exponent"):
+        if key in t:
+            name = r.string(t, key, "roles")
+            if name not in params:
+                raise r.error(f"roles.{key}", f"unknown parameter '{name}' (a name declared in [parameters])")
+            setattr(ro, key, name)
+    if "actuator" in t:
+        ro.actuator = r.string(t, "actuator", "roles")
+        if ro.actuator not in actuators:
+            raise r.error("roles.actuator", f"unknown actuator '{ro.actuator}'")
+
+    def joint_of(key: str, want: str) -> str:
+        name = r.string(t, key, "roles")
+        if name not in joints:
+            raise r.error(f"roles.{key}", f"unknown joint '{name}'")
+        if joints[name].type != want:
+            raise r.error(f"roles.{key}", f"joint '{name}' is {joints[name].type}; {key} needs a {want} joint")
+        return name
+
+    if "stroke_joint" in t:
+        ro.stroke_joint = joint_of("stroke_joint", "prismatic")
+    if "mcp_joint" in t:
+        ro.mcp_joint = joint_of("mcp_joint", "revolute")
+    if "pip_joint" in t:
+        ro.pip_joint = joint_of("pip_joint", "revolute")
+    if bool(ro.mcp_joint) != bool(ro.pip_joint):
+        missing = "pip_joint" if ro.mcp_joint else "mcp_joint"
+        raise r.error(f"roles.{missing}", "the torque ratio needs both mcp_joint and pip_joint")
+    if ro.mcp_joint and ro.mcp_joint == ro.pip_joint:
+        raise r.error("roles.pip_joint", "must differ from mcp_joint")
+    for key in ("mcp_contacts", "pip_contacts"):
+        if key in t:
+            if not ro.has_torque_ratio:
+                raise r.error(f"roles.{key}", "only meaningful with mcp_joint and pip_joint")
+            names = r.strings(t, key, "roles")
+            for c in names:
+                if c not in contacts:
+                    raise r.error(f"roles.{key}", f"unknown contact '{c}'")
+            setattr(ro, key, names)
+    if ro.has_torque_ratio and not ro.pip_contacts:
+        raise r.error("roles.pip_contacts", "missing field (the contacts distal of pip_joint)")
+    if "pull_friction_coefficient" in t:
+        ro.pull_friction_coefficient = r.number(t, "pull_friction_coefficient", "roles", DIMENSIONLESS,
+                                                nonnegative=True)
+    return ro
+
+
+def _read_grasp(r, table, contacts, shapes, obj) -> RGrasp:
+    """[grasp]: the contact groups of the grasp rule (decided by the kernel)."""
+    t = r.table(table, "grasp")
+    r.keys(t, "grasp", ("groups", "min_contact_force", "max_net_force_ratio"), ("groups",))
+    groups_t = r.table(t["groups"], "grasp.groups")
+    if not groups_t:
+        raise r.error("grasp.groups", "needs at least one group of contacts")
+    groups: Dict[str, List[str]] = {}
+    for g in groups_t:
+        names = r.strings(groups_t, g, "grasp.groups")
+        if not names:
+            raise r.error(f"grasp.groups.{g}", "an empty group can never touch")
+        for c in names:
+            if c not in contacts:
+                raise r.error(f"grasp.groups.{g}", f"unknown contact '{c}'")
+            ct = contacts[c]
+            if obj not in (shapes[ct.circle].body, shapes[ct.segment].body):
+                raise r.error(f"grasp.groups.{g}", f"contact '{c}' does not touch the object body '{obj}'")
+        groups[g] = names
+    out = RGrasp(groups)
+    if "min_contact_force" in t:
+        out.min_contact_force = r.number(t, "min_contact_force", "grasp", "force", nonnegative=True)
+    if "max_net_force_ratio" in t:
+        out.max_net_force_ratio = r.number(t, "max_net_force_ratio", "grasp", DIMENSIONLESS, positive=True)
+    return out
 
 
 def _grid(r, spec, path) -> List[float]:
@@ -870,11 +976,14 @@ def _grid(r, spec, path) -> List[float]:
     return [a + i * s for i in range(n)]
 
 
-def _read_static(r, table, variables, units) -> RStatic:
+def _read_static(r, table, variables, units, base_object) -> RStatic:
     t = r.table(table, "static")
+    if "validity" in t:
+        raise r.error("static.validity", "replaced by the [grasp] section (groups, min_contact_force, "
+                                         "max_net_force_ratio); see docs/concept_schema.md")
     r.keys(t, "static", ("backend", "continuation", "fixed", "tolerance", "kkt_tolerance", "constraint_tolerance",
-                         "parameters", "multistart", "validity"), ("multistart", "validity"))
-    backend = r.string(t, "backend", "static", ("ipopt", "slsqp"), default="ipopt")
+                         "parameters", "multistart"), ("multistart",))
+    backend = r.string(t, "backend", "static", ("ipopt", "slsqp")) if "backend" in t else None  # None: kernel's
     cont = t.get("continuation", [])
     if not isinstance(cont, list):
         raise r.error("static.continuation", "expected a list of contact stiffnesses")
@@ -891,39 +1000,44 @@ def _read_static(r, table, variables, units) -> RStatic:
             if "constraint_tolerance" in t else None)
     ms = r.table(t["multistart"], "static.multistart")
     r.keys(ms, "static.multistart", ("x", "y", "keep"), ("x", "y"))
-    xs, ys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
+    # the grid is given as offsets from [start].object, in the length unit
+    dxs, dys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
+    ox, oy = base_object[0] / units["length"], base_object[1] / units["length"]
     keep = r.strings(ms, "keep", "static.multistart", default=[])
     starts = []
-    for y in ys:
-        for x in xs:
+    for dy in dys:
+        for dx in dxs:
+            x, y = ox + dx, oy + dy
             ok = True
             for i, rule in enumerate(keep):
                 try:
-                    ok = ok and bool(evaluate(rule, {**variables, "x": x, "y": y}))
+                    ok = ok and bool(evaluate(rule, {**variables, "x": x, "y": y, "dx": dx, "dy": dy}))
                 except ExpressionError as exc:
                     raise r.error(f"static.multistart.keep[{i}]", str(exc)) from None
             if ok:
                 starts.append((x * units["length"], y * units["length"]))
     if not starts:
         raise r.error("static.multistart", "the grid and keep rules leave no start")
-    va = r.table(t["validity"], "static.validity")
-    r.keys(va, "static.validity", ("min_contact_force", "max_net_force_ratio", "closure_tolerance"))
-    return RStatic(backend, stages, fixed, tol, kkt, ctol, starts,
-                   r.number(va, "min_contact_force", "static.validity", "force", default=0.5, nonnegative=True),
-                   r.number(va, "max_net_force_ratio", "static.validity", DIMENSIONLESS, default=0.01, positive=True),
-                   r.number(va, "closure_tolerance", "static.validity", "length", default=1e-6, positive=True))
+    return RStatic(backend, stages, fixed, tol, kkt, ctol, starts)
 
 
 def _read_dynamic(r, table) -> RDynamic:
+    """[dynamic]: the options the file gives; the others stay at the kernel's defaults."""
     t = r.table(table, "dynamic")
     r.keys(t, "dynamic", ("t_end", "settle_kinetic_energy", "settle_speed", "settle_window", "rtol", "atol",
                           "linear_solver", "atol_algebraic", "max_retries", "parameters", "start"))
-    return RDynamic(r.number(t, "t_end", "dynamic", "time", default=5.0, positive=True),
-                    r.number(t, "settle_kinetic_energy", "dynamic", "energy", default=1e-9, positive=True),
-                    r.number(t, "settle_speed", "dynamic", "velocity", default=1e-4, positive=True),
-                    r.number(t, "settle_window", "dynamic", "time", default=0.05, positive=True),
-                    r.number(t, "rtol", "dynamic", DIMENSIONLESS, default=1e-6, positive=True),
-                    r.number(t, "atol", "dynamic", DIMENSIONLESS, default=1e-9, positive=True),
-                    r.string(t, "linear_solver", "dynamic", choices=("klu", "dense"), default="klu"),
-                    r.number(t, "atol_algebraic", "dynamic", DIMENSIONLESS, default=1e-4, positive=True),
-                    int(r.number(t, "max_retries", "dynamic", DIMENSIONLESS, default=2, nonnegative=True)))
+
+    def num(key, kind, **kw):
+        return r.number(t, key, "dynamic", kind, **kw) if key in t else None
+
+    out = RDynamic(num("t_end", "time", positive=True), num("settle_kinetic_energy", "energy", positive=True),
+                   num("settle_speed", "velocity", positive=True), num("settle_window", "time", positive=True),
+                   num("rtol", DIMENSIONLESS, positive=True), num("atol", DIMENSIONLESS, positive=True),
+                   r.string(t, "linear_solver", "dynamic", choices=("klu", "dense")) if "linear_solver" in t else None,
+                   num("atol_algebraic", DIMENSIONLESS, positive=True))
+    if "max_retries" in t:
+        n = r.number(t, "max_retries", "dynamic", DIMENSIONLESS, nonnegative=True)
+        if n != int(n) or n > 1000:
+            raise r.error("dynamic.max_retries", f"must be a whole number in [0, 1000], got {n:g}")
+        out.max_retries = int(n)
+    return out
