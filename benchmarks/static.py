@@ -49,11 +49,11 @@ def line(label, wall, r):
 
 
 def hand_case():
-    from orthograsp import solve
+    from orthograsp import engine
     from orthograsp.concepts import build, exemplary
 
     built = build(exemplary(), "static")
-    opts = solve.static_options(built)
+    opts = engine.static_options(built)
     starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
     m = built.model
     print(f"hand case: {m.num_coordinates} coordinates, {m.num_constraints} equalities, "
@@ -63,7 +63,7 @@ def hand_case():
         opts.backend, opts.hessian, opts.linear_solver = backend, hessian, linear_solver
         solver = og.StaticSolver(m, opts)
         for k in (1, 6, 14, len(starts)):
-            wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts[:k]))
+            wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.roles.object, starts[:k]))
             line(f"{backend}/{hessian}/{linear_solver} starts={k}", wall, r)
     opts.backend, opts.hessian, opts.linear_solver = "ipopt", "exact", "dense"
     # Continuation settings, all starts: warm-started stages and a loose intermediate
@@ -71,25 +71,25 @@ def hand_case():
     for label, warm, stage_tol, stages in (("cold, tight stages", False, 0.0, None),
                                            ("warm, stage_tolerance 1e-6", True, 1e-6, None),
                                            ("warm, stages 1e5,1e7", True, 1e-6, [1e5, 1e7])):
-        o = solve.static_options(built)
+        o = engine.static_options(built)
         o.warm_start, o.stage_tolerance = warm, stage_tol
         if stages is not None:
             o.stiffness_stages = stages
         solver = og.StaticSolver(m, o)
-        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.roles.object, starts))
         line(f"ipopt {label}", wall, r)
     for threads in (1, 2):
         opts.threads = threads
         solver = og.StaticSolver(m, opts)
-        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.roles.object, starts))
         line(f"ipopt/exact/dense threads={threads}", wall, r)
     opts.threads = 1
-    case = solve.solve_static(built)
-    print(f"solve.solve_static (the study's call): {case.solve_time_s * 1e3:.1f} ms "
+    case = og.evaluate(built, "static")
+    print(f"og.evaluate (the study's call): {case.solve_time_s * 1e3:.1f} ms "
           f"status={case.status} F_hold={getattr(case.metrics, 'F_hold_N', float('nan')):.4f} N")
     opts.stiffness_stages = []
     solver = og.StaticSolver(m, opts)
-    wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
+    wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.roles.object, starts))
     line("ipopt/exact no continuation", wall, r)
 
 

@@ -13,7 +13,7 @@ import sys
 import time
 
 from orthograsp.concepts import build, exemplary
-from orthograsp.solve import solve_dynamic, solve_static
+from orthograsp.engine import evaluate
 
 TARGET_S = {"static": 0.020, "dynamic": 0.200, "dynamic_stiff": None}
 SERIES = {"static": ("static", 1e9), "dynamic": ("dynamic", 1e5), "dynamic_stiff": ("dynamic", 1e9)}
@@ -41,7 +41,7 @@ def main(argv=None):
                 best = None
                 for _ in range(max(args.repeat, 1)):
                     t0 = time.perf_counter()
-                    res = solve_static(built) if kind == "static" else solve_dynamic(built)
+                    res = evaluate(built, kind)
                     dt = time.perf_counter() - t0
                     best = (dt, res) if best is None or dt < best[0] else best
                 dt, res = best

@@ -129,7 +129,7 @@ def _cmd_solve(args) -> int:
     else:
         print(_summary(res))
     if not res.success:
-        print(f"orthograsp: no success: {res.status}: {res.reason}", file=sys.stderr)
+        print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1
     return 0
 

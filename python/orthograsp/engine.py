@@ -145,17 +145,16 @@ class CaseResult:
             "parameters": self.parameters,
             "solve_time_s": self.solve_time_s,
             "grasp": self.grasp,
-            "metrics": None if m is None else {k: _json_value(v) for k, v in m.as_dict().items() if v is not None},
             "flags": [f.to_json() for f in self.flags],
             "statistics": {k: _num(v) for k, v in self.statistics.items()},
             "q": None if self.q is None else [float(x) for x in self.q],
             "v": None if self.v is None else [float(x) for x in self.v],
         }
-        # the headline metrics at the top level as well (short scripts read these)
-        if m is not None:
-            for k in ("F_hold_N", "F_pull_N", "torque_ratio", "cylinder_length_mm", "touching"):
-                if getattr(m, k) is not None:
-                    out[k] = _json_value(getattr(m, k))
+        if m is not None:  # the metrics the concept declares, flat (absent ones are not keys)
+            d = m.as_dict()
+            groups = d.pop("F_hold_groups_N")
+            out.update({k: _json_value(v) for k, v in d.items() if v is not None})
+            out.update({f"F_hold_{g}_N": _num(v) for g, v in groups.items()})
         if self.model == "static":
             out["stability"] = self.stability
             out["minima"] = self.minima
@@ -186,6 +185,8 @@ def _json_value(x):
 
 # ---- kernel results -> plain data ---------------------------------------------------------------
 def _grasp_dict(g) -> Dict[str, Any]:
+    if hasattr(g, "to_dict"):
+        return dict(g.to_dict())
     return {"verdict": _verdict_name(g.verdict), "holds": bool(g.holds), "hold_force_N": float(g.hold_force),
             "net_force_N": [float(x) for x in np.asarray(g.net_force)], "touching": list(g.touching),
             "missing_groups": list(g.missing_groups), "explanation": str(g.explanation)}

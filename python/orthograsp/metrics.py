@@ -139,10 +139,10 @@ def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[n
         mcp_contacts = ro.mcp_contacts or [c for c in rc.contacts if c not in ro.pip_contacts]
         tr = torque_ratio(_joint_centre(model, rc, q, ro.mcp_joint), _joint_centre(model, rc, q, ro.pip_joint), cd,
                           mcp_contacts, ro.pip_contacts, ext)
-        out.torque_ratio, out.M_MCP_Nm, out.M_PIP_Nm = tr["ratio"], tr["M_MCP"], tr["M_PIP"]
+        out.torque_ratio, out.M_MCP_Nm, out.M_PIP_Nm = float(tr["ratio"]), float(tr["M_MCP"]), float(tr["M_PIP"])
     if ro.stroke_joint:
         j = rc.joints[ro.stroke_joint]
-        out.cylinder_length_mm = 1e3 * j.from_kernel(jc[model.joint_index(j.name)])
+        out.cylinder_length_mm = float(1e3 * j.from_kernel(jc[model.joint_index(j.name)]))
     if ro.actuator:
         out.actuator_force_N = rc.actuators[ro.actuator].force
     return out

@@ -322,8 +322,8 @@ def make_figures(out: Path, base: Concept, plan: Sequence[Case], results: Mappin
             if info is None or info.get("q") is None:
                 continue
             built = build(base.with_overrides(case.overrides), case.series.model)
-            q, contacts = info["q"], (info.get("metrics") or {}).get("contacts", [])
-            status, fh = info["status"], (info.get("metrics") or {}).get("F_hold_N")
+            q, contacts = info["q"], info.get("contacts", [])
+            status, fh = info["status"], info.get("F_hold_N")
         if q is None:
             continue
         values = " ".join(f"{n}={_fmt(v)}" for n, v in case.values)

@@ -80,8 +80,9 @@ def test_main_is_callable_in_process(tmp_path, capsys):
     assert "finite" in capsys.readouterr().err
 
 
-JSON_KEYS = {"status", "F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio", "cylinder_length_mm", "solve_time_s",
-             "contacts", "joint_angles_deg", "statistics"}
+JSON_KEYS = {"status", "success", "grasp", "F_hold_N", "F_hold_finger_N", "F_hold_support_N", "F_pull_N",
+             "torque_ratio", "cylinder_length_mm", "actuator_force_N", "solve_time_s", "contacts", "touching",
+             "joint_angles_deg", "statistics", "flags"}
 
 
 def test_solve_static_json():
@@ -93,7 +94,8 @@ def test_solve_static_json():
     assert d["stability"]["verdict"] == "stable"
     assert {c["element"] for c in d["contacts"]} == {"palm", "PP", "IP", "DP", "tPP", "tDP"}
     for c in d["contacts"]:
-        assert set(c) == {"element", "normal_force_N", "tangential_force_N", "point_mm", "indentation_mm"}
+        assert set(c) == {"element", "group", "normal_force_N", "tangential_force_N", "point_mm", "indentation_mm",
+                          "force_on_object_N"}
         assert len(c["point_mm"]) == 2 and c["tangential_force_N"] == 0.0  # the static model is frictionless
     assert d["F_hold_N"] == pytest.approx(sum(c["normal_force_N"] for c in d["contacts"]))
     assert d["F_hold_finger_N"] == pytest.approx(sum(c["normal_force_N"] for c in d["contacts"]

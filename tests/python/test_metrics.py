@@ -23,10 +23,9 @@ def straight_finger_contacts():
     ]
 
 
-def test_hold_forces_sum_all_and_finger():
-    f = hold_forces(straight_finger_contacts())
-    assert f["F_hold"] == pytest.approx(28.0)
-    assert f["F_finger"] == pytest.approx(17.0)
+def test_hold_forces_per_group():
+    f = hold_forces(straight_finger_contacts(), ["finger", "support", "none"])
+    assert f == pytest.approx({"finger": 17.0, "support": 11.0, "none": 0.0})
 
 
 def test_moment_about_sign_and_value():
@@ -39,15 +38,16 @@ def test_moment_about_sign_and_value():
 
 
 def test_torque_ratio_analytic():
-    r = torque_ratio([0, 0], [0.055, 0], straight_finger_contacts(), ["IP", "DP"], extension_sign=+1)
+    r = torque_ratio([0, 0], [0.055, 0], straight_finger_contacts(), ["PP", "IP", "DP"], ["IP", "DP"],
+                     extension_sign=+1)
     m_mcp = 10 * 0.030 + 5 * 0.070 + 2 * 0.100  # 0.85 N m
     m_pip = 5 * (0.070 - 0.055) + 2 * (0.100 - 0.055)  # 0.165 N m
     assert r["M_MCP"] == pytest.approx(m_mcp)
     assert r["M_PIP"] == pytest.approx(m_pip)
     assert r["ratio"] == pytest.approx(m_pip / m_mcp)
-    # support contacts never enter the ratio
+    # contacts not named for the MCP never enter the ratio
     only_support = [c for c in straight_finger_contacts() if c.group == "support"]
-    assert math.isnan(torque_ratio([0, 0], [0.055, 0], only_support, ["IP", "DP"], 1)["ratio"])
+    assert math.isnan(torque_ratio([0, 0], [0.055, 0], only_support, ["PP", "IP", "DP"], ["IP", "DP"], 1)["ratio"])
 
 
 def test_equal_forces_at_phalanx_middles_give_the_length_ratio():
@@ -57,7 +57,7 @@ def test_equal_forces_at_phalanx_middles_give_the_length_ratio():
     xs = [L[0] / 2, L[0] + L[1] / 2, L[0] + L[1] + L[2] / 2]
     cs = [ContactData(n, "finger", np.array([x, -0.01]), np.array([0.0, -1.0]), 3.0) for n, x in
           zip(("PP", "IP", "DP"), xs)]
-    r = torque_ratio([0, 0], [L[0], 0], cs, ["IP", "DP"], 1)
+    r = torque_ratio([0, 0], [L[0], 0], cs, ["PP", "IP", "DP"], ["IP", "DP"], 1)
     assert r["ratio"] == pytest.approx(((xs[1] - L[0]) + (xs[2] - L[0])) / sum(xs))
 
 
@@ -84,12 +84,19 @@ def placed_object(indentation_m=1e-3, k=1e5, d_mm=20.0):
     return b, q
 
 
+def grasp_at(b, q, t=1e9):
+    """The kernel's grasp evaluation (the one source of F_hold and the net force)."""
+    return og.evaluate_grasp(b.model, t, q).to_dict()
+
+
 def test_grasp_metrics_palm_only_contact_analytic():
     b, q = placed_object(1e-3, 1e5)
-    g = grasp_metrics(b.rc, b.model, q)
+    grasp = grasp_at(b, q)
+    g = grasp_metrics(b.rc, b.model, q, grasp, 1e9)
     expected = 1e5 * (1e-3) ** 1.5  # K delta^n = 3.162 N
     assert g.F_hold_N == pytest.approx(expected, rel=1e-9)
-    assert g.F_hold_finger_N == 0.0
+    assert g.F_hold_groups_N == {"finger": 0.0, "support": pytest.approx(expected, rel=1e-9)}
+    assert not grasp["holds"] and grasp["missing_groups"] == ["finger"]
     assert g.F_pull_N == pytest.approx(0.12 * expected, rel=1e-9)
     assert math.isnan(g.torque_ratio)
     assert g.touching == ["palm"]
@@ -133,7 +140,7 @@ def test_virtual_work_split_matches_the_kernel_gradient():
     """Actuator + springs + contacts virtual work = -grad V . dq for every coordinate (the
     bookkeeping of the equilibrium check is complete), at a state that is not an equilibrium."""
     b, q = placed_object(2e-3, 1e6)
-    chk = equilibrium_checks(b.rc, b.model, q)
+    chk = equilibrium_checks(b.rc, b.model, q, grasp_at(b, q))
     assert chk.gradient_consistency < 1e-9
     # also with contacts on moving bodies (PP interior, tDP end, thumb) and deep overlaps
     for d_mm, pos in ((60, (-0.030, -0.049)), (20, (0.02, -0.022)), (60, (0.01, -0.06))):
@@ -142,7 +149,7 @@ def test_virtual_work_split_matches_the_kernel_gradient():
         i = bb.model.coordinate_index("object")
         qq[i:i + 3] = [pos[0], pos[1], 0.0]
         assert any(r.normal_force > 0 for r in og.contact_reports(bb.model, 0.0, qq))
-        assert equilibrium_checks(bb.rc, bb.model, qq).gradient_consistency < 1e-9
+        assert equilibrium_checks(bb.rc, bb.model, qq, grasp_at(bb, qq)).gradient_consistency < 1e-9
     assert chk.closure < 1e-12
     # not an equilibrium: the palm pushes the object, and the actuator's work is unbalanced
     assert chk.net_force_ratio == pytest.approx(1.0)

@@ -1,7 +1,6 @@
 """The study: plan, report logic on hand-made rows, and the end-to-end 3x3 study
 (all three series, every case converges, files written, equilibrium checks, resume)."""
 import csv
-import io
 import json
 import re
 import shutil
@@ -9,8 +8,12 @@ import shutil
 import pytest
 
 from orthograsp.concepts import exemplary
-from orthograsp.solve import solvers_available
-from orthograsp.study import COLUMNS, ProgressBar, findings, format_table, read_rows, run_study, study_plan
+from orthograsp.paper import PaperStudy, findings
+from orthograsp.study import case_slug, format_table, read_rows, run_study, study_columns, study_plan
+
+COLUMNS = ["model", "L_T_mm", "D_obj_mm", "contact_stiffness", "status", "success", "F_hold_N", "F_hold_finger_N",
+           "F_hold_support_N", "F_pull_N", "torque_ratio", "touching", "cylinder_length_mm", "actuator_force_N",
+           "solve_time_s", "flags"]
 
 
 
@@ -29,13 +32,9 @@ def test_plan_is_the_papers_3x3_for_three_series():
         study_plan(exemplary(), ["quasi"])
 
 
-def test_progress_bar_counts_to_total():
-    out = io.StringIO()
-    bar = ProgressBar(3, stream=out)
-    for k in range(3):
-        bar.step(f"case {k}")
-    lines = out.getvalue().splitlines()
-    assert len(lines) == 3 and lines[-1].startswith("[" + "#" * 30 + "] 3/3")
+def test_columns_follow_the_grid_the_series_and_the_roles():
+    assert study_columns(exemplary(), study_plan(exemplary())) == COLUMNS
+    assert case_slug("static", (("L_T_mm", 40.0), ("D_obj_mm", 67.5))) == "static_L_T_mm40_D_obj_mm67.5"
 
 
 def fake_rows(fh, tr, models=("static", "dynamic")):
@@ -46,7 +45,7 @@ def fake_rows(fh, tr, models=("static", "dynamic")):
                 rows.append({"model": m, "L_T_mm": f"{lt:g}", "D_obj_mm": f"{d:g}", "contact_stiffness": "1e9",
                              "status": "converged", "F_hold_N": str(fh(m, lt, d)), "F_hold_finger_N": "1",
                              "F_pull_N": str(0.12 * fh(m, lt, d)), "torque_ratio": str(tr(m, lt, d)),
-                             "contacts": "PP+tPP", "cylinder_length_mm": "90", "solve_time_s": "0.01"})
+                             "touching": "PP+tPP", "cylinder_length_mm": "90", "solve_time_s": "0.01"})
     return rows
 
 
@@ -57,7 +56,7 @@ def test_findings_verdicts_follow_the_numbers(tmp_path):
     rows = fake_rows(fh, tr)
     (tmp_path / "cases").mkdir()
     for m in ("static", "dynamic"):
-        (tmp_path / "cases" / f"{m}_LT40_D60.json").write_text(json.dumps(
+        (tmp_path / "cases" / f"{case_slug(m, (('L_T_mm', 40.0), ('D_obj_mm', 60.0)))}.json").write_text(json.dumps(
             {"contacts": [{"element": "IP", "normal_force_N": 0.0}, {"element": "DP", "normal_force_N": 0.0}]}))
     f = {x["finding"]: x for x in findings(tmp_path, rows)}
     assert f["static ~ dynamic (dynamic)"]["reproduced"] is True
@@ -69,7 +68,7 @@ def test_findings_verdicts_follow_the_numbers(tmp_path):
     fh2 = lambda m, lt, d: (40 + lt / 10) * (1.3 if m == "dynamic" else 1.0)  # noqa: E731
     tr2 = lambda m, lt, d: 0.5 - (d - 60) / 100  # noqa: E731
     for m in ("static", "dynamic"):
-        (tmp_path / "cases" / f"{m}_LT40_D60.json").write_text(json.dumps(
+        (tmp_path / "cases" / f"{case_slug(m, (('L_T_mm', 40.0), ('D_obj_mm', 60.0)))}.json").write_text(json.dumps(
             {"contacts": [{"element": "IP", "normal_force_N": 7.0}, {"element": "DP", "normal_force_N": 0.0}]}))
     f = {x["finding"]: x for x in findings(tmp_path, fake_rows(fh2, tr2))}
     assert f["static ~ dynamic (dynamic)"]["reproduced"] is False
@@ -79,17 +78,17 @@ def test_findings_verdicts_follow_the_numbers(tmp_path):
 
 
 def test_format_table_has_the_columns():
-    text = format_table(fake_rows(lambda *a: 1.0, lambda *a: 0.1, ("static",)))
-    assert text.splitlines()[0] == "| " + " | ".join(COLUMNS) + " |"
+    rows = fake_rows(lambda *a: 1.0, lambda *a: 0.1, ("static",))
+    text = format_table(rows, list(rows[0]))
+    assert text.splitlines()[0] == "| " + " | ".join(rows[0]) + " |"
     assert len(text.splitlines()) == 2 + 9
 
 
 # ---- end to end -------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def study_dir(tmp_path_factory):
-    assert all(solvers_available().values()), "both solvers must be in the compiled module"
     out = tmp_path_factory.mktemp("study")
-    result = run_study(out, jobs=2, progress=False)
+    result = run_study(out, jobs=2, progress=False, application=PaperStudy())
     return out, result
 
 
@@ -103,7 +102,7 @@ def test_end_to_end_study_every_case_converges(study_dir):
     assert {r["model"] for r in rows} == {"static", "dynamic", "dynamic_stiff"}
     for r in rows:
         expected = "converged" if r["model"] == "static" else "settled"
-        assert r["status"] == expected, r
+        assert r["status"] == expected and r["success"] == "true", r
         assert float(r["F_hold_N"]) > 0 and float(r["F_pull_N"]) == pytest.approx(0.12 * float(r["F_hold_N"]),
                                                                                   rel=1e-5)
         assert 63 <= float(r["cylinder_length_mm"]) <= 99.1
@@ -140,7 +139,8 @@ def test_end_to_end_report_states_static_dynamic_agreement(study_dir):
     for other in ("dynamic", "dynamic_stiff"):
         worst = max(abs(fh[(other, lt, d)] - fh[("static", lt, d)]) / fh[("static", lt, d)]
                     for (_, lt, d) in fh if _ == "static")
-        m = re.search(rf"static \(K_c=1e9\) vs {other}: F_hold differs by at most ([0-9.e+-]+) %", report)
+        m = re.search(rf"static \(K_c=1e9\) vs {other} \(K_c=1e[59]\): F_hold differs by at most ([0-9.e+-]+) %",
+                      report)
         assert m, report
         assert float(m.group(1)) == pytest.approx(100 * worst, rel=2e-3, abs=1e-6)
     # the stiff dynamic model reaches the static model's grasp: same K_c, same equilibrium

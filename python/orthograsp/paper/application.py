@@ -51,7 +51,7 @@ def _contact_force(out: Path, series: str, lt: float, d: float, element: str) ->
     p = Path(out) / "cases" / f"{case_slug(series, (('L_T_mm', lt), ('D_obj_mm', d)))}.json"
     if not p.exists():
         return math.nan
-    contacts = (json.loads(p.read_text()).get("metrics") or {}).get("contacts", [])
+    contacts = json.loads(p.read_text()).get("contacts", [])
     return next((c["normal_force_N"] for c in contacts if c["element"] == element), math.nan)
 
 
