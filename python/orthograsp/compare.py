@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .concepts import Concept, ConceptError, load_concept
-from .sweep import METRIC_COLUMNS, STATE_COLUMNS, parse_grid, sweep
+from .sweep import STATE_COLUMNS, parse_grid, sweep
 
 __all__ = ["compare", "parse_compare_grid", "rank", "write_compare_md", "compare_figure"]
 
@@ -88,11 +88,16 @@ def compare(concepts: Sequence[Union[str, Path, Concept]], *,
             df.insert(0, "case", [_case_label(r, swept) for _, r in df.iterrows()])
             df.insert(0, "concept", c.name)
             frames.append(df)
-    table = pd.concat(frames, ignore_index=True, sort=False)
-    table["n_contacts"] = [len(s.split("+")) if isinstance(s, str) and s else 0 for s in table["contacts"]]
-    params = [c for c in table.columns if c not in {"concept", "case", "n_contacts"} | set(STATE_COLUMNS)
-              | set(METRIC_COLUMNS)]
-    table = table[["concept", "case", *STATE_COLUMNS, *METRIC_COLUMNS, "n_contacts", *params]]
+    table = pd.concat(frames, ignore_index=True, sort=False)  # a metric one concept lacks: empty
+    for col in ("F_hold_N", "F_pull_N", "torque_ratio"):
+        if col not in table:
+            table[col] = math.nan
+    table["touching"] = table["touching"].fillna("")
+    table["n_contacts"] = [len(s.split("+")) if s else 0 for s in table["touching"]]
+    swept = {p for g in plans.values() for p in g}
+    params = [c for c in table.columns if c in swept]
+    rest = [c for c in table.columns if c not in {"concept", "case", *STATE_COLUMNS, *params}]
+    table = table[["concept", "case", *STATE_COLUMNS, *rest, *params]]
     _atomic_csv(table, out / "compare.csv")
     if figures:
         compare_figure(table, out / "compare.png")
@@ -189,7 +194,7 @@ def write_compare_md(table, path: Path, concepts: Sequence[Concept]) -> str:
               "|---|---|---|---|---|---|---|---|"]
     for _, r in table.iterrows():
         lines.append(f"| {r['concept']} | {r['model']} | {r['case']} | {r['status']} | {_f(r['F_hold_N'])} | "
-                     f"{_f(r['F_pull_N'])} | {_f(r['torque_ratio'], '{:.3f}')} | {r['contacts'] or '-'} |")
+                     f"{_f(r['F_pull_N'])} | {_f(r['torque_ratio'], '{:.3f}')} | {r['touching'] or '-'} |")
     lines += ["", "Files: `compare.csv`, `compare.png`, `runs/<concept>/<model>/results.csv` (each sweep).", ""]
     text = "\n".join(lines)
     tmp = path.with_name(path.name + ".tmp")

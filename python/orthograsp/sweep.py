@@ -19,9 +19,11 @@ Writes, in DIR:
   sweep.json       what was swept (concept, model, cases, fixed parameters): a re-run on DIR
                    continues only the same sweep.
 
-Row columns: the swept parameters, then ``model, status, success, reason`` and the metric
-columns of the study's CSV. Cases run in a local thread pool (the solvers release the GIL)
-or, with ``scheduler``, on an existing Dask distributed cluster (same rows).
+Row columns: the swept parameters, then ``model, status, success, reason``, the metric
+columns the concept declares (named and chosen as in the study's CSV: ``CaseResult.row()``),
+``solve_time_s`` and ``flags``. Cases run in a local thread pool (the solvers release the
+GIL) or, with ``scheduler``, on an existing Dask distributed cluster (same rows). A dynamic
+row is the dynamic model alone (``orthograsp compare`` runs both models side by side).
 """
 from __future__ import annotations
 
@@ -41,13 +43,10 @@ from .concepts import Concept, ConceptError, load_concept
 from .run_store import RunStore, RunStoreError
 
 __all__ = ["SweepPlan", "grid_plan", "sample_plan", "parse_grid", "parse_range", "evaluate_case", "sweep",
-           "STATE_COLUMNS", "METRIC_COLUMNS", "NUMERIC_METRICS", "read_results"]
+           "STATE_COLUMNS", "TEXT_COLUMNS", "metric_columns", "read_results"]
 
 STATE_COLUMNS = ["model", "status", "success", "reason"]
-# Named as in the study's results.csv.
-METRIC_COLUMNS = ["F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio", "contacts", "cylinder_length_mm",
-                  "solve_time_s"]
-NUMERIC_METRICS = [c for c in METRIC_COLUMNS if c != "contacts"]
+TEXT_COLUMNS = {"model", "status", "success", "reason", "touching", "flags"}  # the others are numbers
 MAX_CASES = 1_000_000
 
 
@@ -161,30 +160,33 @@ def _cell(x: Any) -> str:
     return str(x)
 
 
-def _metric_cells(res) -> Dict[str, str]:
-    m = res.metrics
-    if m is None:
-        return {c: "" for c in METRIC_COLUMNS[:-1]} | {"solve_time_s": _cell(res.solve_time_s)}
-    return {"F_hold_N": _cell(m.F_hold_N), "F_hold_finger_N": _cell(m.F_hold_finger_N), "F_pull_N": _cell(m.F_pull_N),
-            "torque_ratio": _cell(m.torque_ratio), "contacts": "+".join(m.touching),
-            "cylinder_length_mm": _cell(m.cylinder_length_mm), "solve_time_s": _cell(res.solve_time_s)}
+def metric_columns(concept: Concept) -> List[str]:
+    """The columns after ``success`` in the study's CSV for this concept (its declared metrics,
+    then solve_time_s and flags): the study's definition, read, not repeated."""
+    from .study import study_columns
+
+    cols = study_columns(concept, [])
+    return cols[cols.index("success") + 1:]
 
 
-def evaluate_case(concept: Concept, model: str, values: Mapping[str, float]) -> Dict[str, str]:
+def evaluate_case(concept: Concept, model: str, values: Mapping[str, float],
+                  columns: Sequence[str]) -> Dict[str, str]:
     """Solve one case and return its row (module-level and pure, so a Dask worker can run it).
 
-    A parameter set the concept rejects (impossible geometry, a value out of range) gives an
-    honest row with status ``invalid`` and the reason; the sweep goes on."""
-    from .solve import solve_case
+    `columns`: the metric columns (:func:`metric_columns`). A parameter set the concept
+    rejects (impossible geometry, a value out of range) gives an honest row with status
+    ``invalid`` and the reason; the sweep goes on."""
+    from .engine import evaluate
 
     row = {n: _cell(v) for n, v in values.items()}
     row["model"] = model
     try:
-        res = solve_case(concept.with_overrides(dict(values)), model)
+        res = evaluate(concept.with_overrides(dict(values)), model)
     except ConceptError as exc:
         return row | {"status": "invalid", "success": "false", "reason": " ".join(str(exc).split())}
+    full = res.row()
     row |= {"status": res.status, "success": _cell(bool(res.success)), "reason": " ".join(str(res.reason).split())}
-    row |= _metric_cells(res)
+    row |= {c: _cell(full.get(c)) for c in columns}
     return row
 
 
@@ -224,7 +226,7 @@ def _typed(df):
     import pandas as pd
 
     for c in df.columns:
-        if c in STATE_COLUMNS or c == "contacts":
+        if c in TEXT_COLUMNS:
             continue
         df[c] = pd.to_numeric(df[c].replace("", float("nan")))
     if "success" in df:
@@ -259,7 +261,8 @@ def sweep(concept: Union[str, Path, Concept], model: str = "static", *,
             raise ValueError(f"{name}: both swept and fixed with --set")
     base = base.with_overrides(sets)  # checks the fixed values once, before any solving
     out = Path(out)
-    columns = list(plan.names) + STATE_COLUMNS + METRIC_COLUMNS
+    metrics = metric_columns(base)
+    columns = list(plan.names) + STATE_COLUMNS + metrics
     names = plan.names
 
     def key(row: Mapping[str, str]) -> Tuple[float, ...]:
@@ -277,7 +280,7 @@ def sweep(concept: Union[str, Path, Concept], model: str = "static", *,
         bar = tqdm(total=len(plan.cases), initial=len(plan.cases) - len(todo), disable=not progress,
                    desc=f"sweep {base.name} ({model})", unit="case", file=sys.stderr)
         try:
-            for row in _run(base, model, todo, jobs, scheduler):
+            for row in _run(base, model, todo, metrics, jobs, scheduler):
                 store.append(row)
                 bar.set_postfix_str(f"{row['status']} F_hold={row.get('F_hold_N', '')[:8]}", refresh=False)
                 bar.update(1)
@@ -292,7 +295,8 @@ def sweep(concept: Union[str, Path, Concept], model: str = "static", *,
     return df
 
 
-def _run(base: Concept, model: str, todo: List[Dict[str, float]], jobs: int, scheduler: Optional[str]):
+def _run(base: Concept, model: str, todo: List[Dict[str, float]], metrics: List[str], jobs: int,
+         scheduler: Optional[str]):
     """Rows of the todo cases as they finish: a thread pool, or a Dask cluster at `scheduler`."""
     if not todo:
         return
@@ -301,16 +305,16 @@ def _run(base: Concept, model: str, todo: List[Dict[str, float]], jobs: int, sch
 
         with Client(scheduler, set_as_default=False) as client:
             shared = client.scatter(base, broadcast=True)
-            futures = [client.submit(evaluate_case, shared, model, v, pure=False) for v in todo]
+            futures = [client.submit(evaluate_case, shared, model, v, metrics, pure=False) for v in todo]
             for fut in finished(futures, loop=client.loop):
                 yield fut.result()
         return
     if jobs == 1:
         for v in todo:
-            yield evaluate_case(base, model, v)
+            yield evaluate_case(base, model, v, metrics)
         return
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(evaluate_case, base, model, v) for v in todo]
+        futures = [pool.submit(evaluate_case, base, model, v, metrics) for v in todo]
         try:
             for fut in as_completed(futures):
                 yield fut.result()

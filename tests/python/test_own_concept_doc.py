@@ -1,4 +1,4 @@
-"""docs/own_concept.md is executed: its shell commands run, in order, from a scratch directory
+"""docs/own_concept.md is executed: its shell commands (and Python snippets) run, in order, from a scratch directory
 that sees the repository's docs/, and must succeed; every TOML excerpt it shows is part of
 the concept file it builds (docs/own_concept/pad_gripper.toml), and every output excerpt it
 shows is printed by the command before it. So the tutorial cannot drift from the code."""
@@ -58,12 +58,19 @@ def test_the_documented_steps_run(tmp_path):
         if kind == "bash":
             for cmd in commands(text):
                 argv = shlex.split(cmd)
-                assert argv[0] == "orthograsp", f"the tutorial runs orthograsp only, not {argv[0]}"
-                proc = subprocess.run([sys.executable, "-m", "orthograsp", *argv[1:]], cwd=tmp_path,
-                                      capture_output=True, text=True, timeout=1200)
+                assert argv[0] in ("orthograsp", "mkdir"), f"the tutorial runs orthograsp (and mkdir), not {argv[0]}"
+                if argv[0] == "orthograsp":
+                    argv = [sys.executable, "-m", "orthograsp", *argv[1:]]
+                proc = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=1200)
                 assert proc.returncode == 0, f"{cmd}\nexit {proc.returncode}\n{proc.stdout}\n{proc.stderr}"
                 last_stdout = proc.stdout
                 ran += 1
+        elif kind == "python":
+            proc = subprocess.run([sys.executable, "-c", text], cwd=tmp_path, capture_output=True, text=True,
+                                  timeout=1200)
+            assert proc.returncode == 0, f"{text}\n{proc.stderr}"
+            last_stdout = proc.stdout
+            ran += 1
         elif kind == "text":
             assert last_stdout is not None, "an output excerpt before any command"
             for line in text.splitlines():

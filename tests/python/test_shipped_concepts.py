@@ -3,7 +3,7 @@ models agree, and the documented limits hold (docs/concepts/*.md)."""
 import pytest
 
 from orthograsp.concepts import load_concept, shipped_concepts
-from orthograsp.sweep import evaluate_case
+from orthograsp.sweep import evaluate_case, metric_columns
 
 # concept -> (parameter sets that hold, relative static/dynamic F_hold tolerance); measured ~1e-7
 HOLDING = {
@@ -19,19 +19,19 @@ def test_static_and_dynamic_find_the_same_grasp(name):
     concept = load_concept(name)
     cases, tol = HOLDING[name]
     for values in cases:
-        st = evaluate_case(concept, "static", values)
-        dy = evaluate_case(concept, "dynamic", values)
+        st = evaluate_case(concept, "static", values, metric_columns(concept))
+        dy = evaluate_case(concept, "dynamic", values, metric_columns(concept))
         assert st["success"] == dy["success"] == "true", (values, st["status"], st["reason"], dy["status"])
         f_st, f_dy = float(st["F_hold_N"]), float(dy["F_hold_N"])
         assert f_st > 5.0  # a real grasp, not a touch
         assert abs(f_dy - f_st) / f_st < tol, (values, f_st, f_dy)
-        assert set(st["contacts"].split("+")) == set(dy["contacts"].split("+"))
+        assert set(st["touching"].split("+")) == set(dy["touching"].split("+"))
 
 
 def test_lever_cannot_hold_the_large_object_in_either_model():
     # docs/concepts/lever.md: with free middle and distal phalanges the 75 mm object is pushed out
     concept = load_concept("lever")
-    st = evaluate_case(concept, "static", {"D_obj_mm": 75.0})
-    dy = evaluate_case(concept, "dynamic", {"D_obj_mm": 75.0})
+    st = evaluate_case(concept, "static", {"D_obj_mm": 75.0}, metric_columns(concept))
+    dy = evaluate_case(concept, "dynamic", {"D_obj_mm": 75.0}, metric_columns(concept))
     assert st["success"] == dy["success"] == "false"
     assert st["status"] == "no_grasp"

@@ -11,7 +11,7 @@ import pytest
 import orthograsp
 from orthograsp.concepts import ConceptError, load_concept
 from orthograsp.run_store import RunStoreError
-from orthograsp.sweep import (METRIC_COLUMNS, STATE_COLUMNS, evaluate_case, grid_plan, parse_grid, parse_range,
+from orthograsp.sweep import (STATE_COLUMNS, evaluate_case, grid_plan, metric_columns, parse_grid, parse_range,
                               read_results, sample_plan)
 
 
@@ -52,7 +52,8 @@ def test_unknown_parameter_and_conflicts_fail_before_solving(tmp_path):
 
 
 def test_a_rejected_parameter_set_is_an_honest_row():
-    row = evaluate_case(load_concept("exemplary"), "static", {"L_B_mm": 500.0})  # the loop cannot close
+    concept = load_concept("exemplary")
+    row = evaluate_case(concept, "static", {"L_B_mm": 500.0}, metric_columns(concept))  # the loop cannot close
     assert row["status"] == "invalid" and row["success"] == "false"
     assert "impossible geometry" in row["reason"] and row["L_B_mm"] == "500.0"
 
@@ -70,7 +71,9 @@ def test_thread_pool_and_dask_cluster_give_the_same_rows(tmp_path):
     from distributed import LocalCluster
 
     threads = orthograsp.sweep("exemplary", "static", grid=GRID, out=tmp_path / "threads", jobs=2, progress=False)
-    assert list(threads.columns) == ["L_T_mm", "D_obj_mm"] + STATE_COLUMNS + METRIC_COLUMNS
+    assert list(threads.columns) == ["L_T_mm", "D_obj_mm"] + STATE_COLUMNS + metric_columns(load_concept("exemplary"))
+    for col in ("F_hold_N", "F_pull_N", "torque_ratio", "touching", "cylinder_length_mm", "solve_time_s", "flags"):
+        assert col in threads.columns  # named as in the study's CSV
     assert len(threads) == 4 and threads["success"].all()
     assert list(zip(threads["L_T_mm"], threads["D_obj_mm"])) == [(40, 60), (40, 75), (60, 60), (60, 75)]
     assert threads["F_hold_N"].between(30, 90).all()  # the study's range for these designs
