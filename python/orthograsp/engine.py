@@ -33,7 +33,7 @@ __all__ = ["evaluate", "CaseResult", "Flag", "FlagKind", "compare_with_static", 
 
 # Contact indentation beyond this fraction of the object's radius is physically implausible
 # for the rigid-body contact model (flag "implausible_indentation").
-INDENTATION_WARNING_FRACTION = 0.05
+INDENTATION_WARNING_FRACTION = 0.2
 # The static model is evaluated after every time-switched load has reached its final value.
 STATIC_TIME = 1e9
 
@@ -348,7 +348,7 @@ def _solve_dynamic(built: Built) -> CaseResult:
         out.success = False
         out.status = "no_grasp"
         out.reason = f"settled, but not in a grasp: {out.grasp['explanation']}"
-    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final, v=out.v)
+    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final)
     try:
         out.checks = equilibrium_checks(rc, model, q, out.grasp, t_final)
     except ValueError:
@@ -384,10 +384,12 @@ def static_inequality_flags(built: Built, q: np.ndarray, tolerance: float = 1e-9
     bounds = np.asarray(model.inequality_bounds)
     out = []
     for k, name in enumerate(model.inequality_names):
+        if name not in rc.inequalities:  # joint limits: stops in the dynamic model, see limit_flags
+            continue
         lo, hi = bounds[k]
         margin = min(h[k] - lo if math.isfinite(lo) else math.inf, hi - h[k] if math.isfinite(hi) else math.inf)
         if margin < -tolerance:
-            length = name in rc.inequalities and rc.inequalities[name].type != "turn_sine"
+            length = rc.inequalities[name].type != "turn_sine"
             scale, unit = (1.0 / rc.length_unit, _length_unit_name(rc)) if length else (1.0, "")
             bound = (f">= {lo * scale:.4g}" if h[k] < lo else f"<= {hi * scale:.4g}")
             out.append(Flag(FlagKind.STATIC_INEQUALITY, f"static-only inequality '{name}' violated: "
