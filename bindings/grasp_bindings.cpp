@@ -86,9 +86,11 @@ void bind_grasp(py::module_& m) {
 
   m.def(
       "evaluate_grasp",
-      [](const Model& md, double t, const Eigen::VectorXd& q) { return evaluate_grasp(md, t, q); },
-      py::arg("model"), py::arg("t"), py::arg("q"),
-      "The model's grasp rule at (t, q) with zero velocity: verdict, F_hold, net force, touching contacts.");
+      [](const Model& md, double t, const Eigen::VectorXd& q, std::optional<Eigen::VectorXd> v) {
+        return v ? evaluate_grasp(md, t, q, *v) : evaluate_grasp(md, t, q);
+      },
+      py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v") = py::none(),
+      "The model's grasp rule at (t, q), at velocity v (default zero): verdict, F_hold, net force, touching contacts.");
 }
 
 }  // namespace orthograsp_bindings

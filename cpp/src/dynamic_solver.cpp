@@ -241,7 +241,9 @@ DynamicSolver::DynamicSolver(Model model, DynamicOptions options) : model_(std::
 
 Result DynamicSolver::solve(const VecRef& q0, const VecRef& v0) const {
   Result r = run(q0, v0, options_.t_end, true);
-  if (r.q.size() == model_.num_coordinates() && r.q.allFinite()) r.grasp = evaluate_grasp(model_, r.time, r.q);
+  if (r.q.size() == model_.num_coordinates() && r.q.allFinite())  // the forces of the final state, at its v
+    r.grasp = r.v.size() == r.q.size() && r.v.allFinite() ? evaluate_grasp(model_, r.time, r.q, r.v)
+                                                          : evaluate_grasp(model_, r.time, r.q);
   return r;
 }
 
@@ -249,7 +251,9 @@ Result DynamicSolver::simulate(const VecRef& q0, const VecRef& v0, double t_end)
   if (!(std::isfinite(t_end) && t_end > options_.start_time))
     throw std::invalid_argument("simulate: t_end must be finite and > start_time");
   Result r = run(q0, v0, t_end, false);
-  if (r.q.size() == model_.num_coordinates() && r.q.allFinite()) r.grasp = evaluate_grasp(model_, r.time, r.q);
+  if (r.q.size() == model_.num_coordinates() && r.q.allFinite())  // the forces of the final state, at its v
+    r.grasp = r.v.size() == r.q.size() && r.v.allFinite() ? evaluate_grasp(model_, r.time, r.q, r.v)
+                                                          : evaluate_grasp(model_, r.time, r.q);
   return r;
 }
 

@@ -81,6 +81,13 @@ GraspIndices resolve_grasp_rule(const Model& model) {
 }
 
 GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q) {
+  return evaluate_grasp(model, t, q, VectorXd::Zero(q.size()));
+}
+
+GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  if (v.size() != q.size() || !v.allFinite())
+    throw std::invalid_argument("evaluate_grasp: v must be finite and have the size of q (" +
+                                std::to_string(q.size()) + ")");
   if (q.size() != model.num_coordinates())
     throw std::invalid_argument("evaluate_grasp: expected " + std::to_string(model.num_coordinates()) +
                                 " coordinates, got " + std::to_string(q.size()));
@@ -93,7 +100,6 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
     e.explanation = "the model declares no object body: no grasp is evaluated";
     return e;
   }
-  const VectorXd v = VectorXd::Zero(q.size());
   const std::vector<ContactReport> reports = contact_reports(model, t, q, v, VectorXd());
   std::vector<bool> touching(model.contacts().size(), false);
   for (const ContactReport& r : reports) {

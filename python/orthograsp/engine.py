@@ -100,6 +100,7 @@ class CaseResult:
     minima: List[Dict[str, Any]] = field(default_factory=list)
     grasp: Optional[Dict[str, Any]] = None  # the kernel's GraspEvaluation at q
     degradation: Optional[Dict[str, Any]] = None  # dynamic: retries, order caps, fallbacks
+    warm_start: str = ""  # static: "" (not asked), the kernel's WarmStartOutcome name, or "unavailable"
     built: Optional[Built] = None
     raw: Any = field(default=None, repr=False)  # the kernel's Result (for warm starts)
 
@@ -158,6 +159,8 @@ class CaseResult:
         if self.model == "static":
             out["stability"] = self.stability
             out["minima"] = self.minima
+            if self.warm_start:
+                out["warm_start"] = self.warm_start
         else:
             out["final_time_s"] = _num(self.time)
             out["degradation"] = self.degradation
@@ -261,9 +264,12 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
     solver = _core.StaticSolver(model, static_options(built, overrides))
     starts = np.asarray(rc.static.starts, dtype=float).reshape(-1, 2)
     t0 = time.perf_counter()
+    warm_start = ""
     if warm is not None and warm.raw is not None and hasattr(solver, "solve_warm"):
         res = solver.solve_warm(warm.raw)
+        warm_start = getattr(getattr(res, "warm_start", None), "name", "Continued")
     else:
+        warm_start = "unavailable" if warm is not None else ""  # the full multistart ran instead
         res = solver.solve_multistart(built.q0, starts)
     wall = time.perf_counter() - t0
     minima = [{"index": k, "energy_J": float(mn.energy), "kkt_residual": float(mn.kkt_residual),
@@ -272,9 +278,7 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
               for k, mn in enumerate(res.minima)]
     out = CaseResult("static", dict(rc.parameters), res.status, bool(res.success), res.reason, wall,
                      statistics={k: float(v) for k, v in dict(res.statistics).items()}, minima=minima, built=built,
-                     raw=res)
-    if hasattr(res, "warm_start"):
-        out.statistics["warm_start"] = getattr(res.warm_start, "name", str(res.warm_start))
+                     raw=res, warm_start=warm_start)
     q = np.asarray(res.q)
     if q.size != model.num_coordinates or not np.all(np.isfinite(q)):
         out.success = False
@@ -348,7 +352,7 @@ def _solve_dynamic(built: Built) -> CaseResult:
         out.success = False
         out.status = "no_grasp"
         out.reason = f"settled, but not in a grasp: {out.grasp['explanation']}"
-    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final)
+    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final, v=out.v)
     try:
         out.checks = equilibrium_checks(rc, model, q, out.grasp, t_final)
     except ValueError:
@@ -424,7 +428,7 @@ def indentation_flags(built: Built, metrics: Optional[GraspMetrics]) -> List[Fla
 def static_reference(concept: Concept, dyn: CaseResult) -> CaseResult:
     """The static model at the dynamic case's effective parameters (model-specific
     defaults included), for :func:`compare_with_static`."""
-    return evaluate(concept.with_overrides(dyn.parameters), "static")
+    return evaluate(concept.with_overrides(dyn.parameters, validate=False), "static")
 
 
 def compare_with_static(dyn: CaseResult, ref: CaseResult, position_tolerance: float = 1e-3,

@@ -115,13 +115,11 @@ def _joint_centre(model, rc, q, joint: str) -> np.ndarray:
     return np.asarray(_core.point_position(model, q, rc.joints[joint].a))
 
 
-def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float) -> GraspMetrics:
-    """The metrics of a configuration, from the kernel's contact reports and its grasp
-    evaluation `grasp` at the same state. Both are taken at rest (zero velocity), as the
-    kernel's grasp rule is: for a settled dynamic state that drops the contact damping and
-    friction of its residual speeds, so every force reported is the equilibrium's."""
+def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[np.ndarray] = None) -> GraspMetrics:
+    """The metrics of a configuration (static: v = None; dynamic: the final v), from the
+    kernel's contact reports and its grasp evaluation `grasp` at the same state (t, q, v)."""
     q = np.asarray(q, dtype=float)
-    reports = _core.contact_reports(model, t, q)
+    reports = _core.contact_reports(model, t, q, v) if v is not None else _core.contact_reports(model, t, q)
     cd = contact_data(rc, reports)
     ro = rc.roles
     jc = np.asarray(_core.joint_coordinates(model, q))

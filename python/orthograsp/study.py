@@ -185,7 +185,7 @@ def _reference_key(parameters: Mapping[str, float]) -> Tuple:
 
 def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_lock: threading.Lock
            ) -> Tuple[CaseResult, Optional[CaseResult]]:
-    concept = base.with_overrides(case.overrides)
+    concept = base.with_overrides(case.overrides, validate=False)  # resolved once, by evaluate
     res = evaluate(concept, case.series.model)
     key = _reference_key(res.parameters)
     if case.series.model == "static":
@@ -196,7 +196,7 @@ def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_l
     with ref_lock:
         ref = references.get(key)
     if ref is None:
-        ref = evaluate(concept.with_overrides(res.parameters), "static")
+        ref = evaluate(concept.with_overrides(res.parameters, validate=False), "static")
         with ref_lock:
             references.setdefault(key, ref)
     flag = compare_with_static(res, ref)

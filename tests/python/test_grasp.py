@@ -104,5 +104,5 @@ def test_the_exemplary_concept_declares_its_rule():
     rule = built.model.grasp
     assert rule.object_body == "object"
     assert rule.groups == {"finger": ["PP", "IP", "DP"], "support": ["palm", "tPP", "tDP"]}
-    assert rule.contact_force_threshold == built.rc.static.min_contact_force
-    assert rule.net_force_ratio == built.rc.static.max_net_force_ratio
+    assert rule.contact_force_threshold == built.rc.grasp.min_contact_force == 0.5
+    assert rule.net_force_ratio == built.rc.grasp.max_net_force_ratio == 0.01

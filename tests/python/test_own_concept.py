@@ -202,3 +202,24 @@ def test_undeclared_metrics_are_omitted(tmp_path):
 def test_evaluate_rejects_an_unknown_model(lever):
     with pytest.raises(ValueError, match="model"):
         og.evaluate(lever, "quasi")
+
+
+def test_static_options_and_warm_start_arguments(lever, static_result):
+    with pytest.raises(ValueError, match="StaticOptions has no option 'bogus'"):
+        og.evaluate(lever, "static", static_options={"bogus": 1})
+    r = og.evaluate(lever, "static", static_options={"threads": 2}, warm=static_result)
+    assert r.success and r.warm_start in ("unavailable", "Continued", "FellBack")  # said, never silent
+    assert r.metrics.F_hold_N == pytest.approx(static_result.metrics.F_hold_N, rel=1e-6)
+    with pytest.raises(ValueError, match="static model only"):
+        og.evaluate(lever, "dynamic", warm=static_result)
+
+
+def test_f_hold_is_the_kernels_at_the_final_state(dynamic_result, static_result):
+    """One F_hold: the kernel's grasp evaluation, at the state (and, dynamic, the velocity) the
+    contact reports and the rows use."""
+    for r in (static_result, dynamic_result):
+        total = sum(c["normal_force_N"] for c in r.metrics.contacts)
+        assert r.grasp["hold_force_N"] == r.metrics.F_hold_N == pytest.approx(total, rel=1e-12)
+        assert r.row()["F_hold_N"] == r.metrics.F_hold_N
+    v = og.evaluate_grasp(dynamic_result.built.model, dynamic_result.time, dynamic_result.q, dynamic_result.v)
+    assert v.hold_force == dynamic_result.metrics.F_hold_N

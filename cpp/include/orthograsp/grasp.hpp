@@ -41,5 +41,8 @@ const char* grasp_verdict_name(GraspVerdict v);  // "holds", "no_object_declared
 // The rule at (t, q), with zero velocity (contact forces are elastic only). Throws
 // std::invalid_argument when q has the wrong size or is not finite.
 GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q);
+// The same with the contact forces at velocity v (a dynamic run's final state: its F_hold
+// includes the contact damping of the residual speeds, as the contact reports do).
+GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
 }  // namespace orthograsp

@@ -18,7 +18,7 @@ import operator
 import threading
 from typing import Callable, Dict, Mapping
 
-__all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "names_in", "check_identifier"]
+__all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "check_identifier"]
 
 
 class ExpressionError(ValueError):
@@ -82,16 +82,6 @@ def _parse_cached(text: str) -> ast.Expression:
             return ast.parse(text, mode="eval")
     except SyntaxError as exc:
         raise ExpressionError(f"cannot parse expression {text!r}: {exc.msg}") from None
-
-
-def names_in(text: str) -> set:
-    """The variable names an expression refers to (functions and constants excluded)."""
-    tree = _parse(text)
-    out = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Name) and node.id not in FUNCTIONS and node.id not in CONSTANTS:
-            out.add(node.id)
-    return out
 
 
 def evaluate(text: str, variables: Mapping[str, float]) -> float:

@@ -410,13 +410,17 @@ class Concept:
     overrides: Dict[str, float] = field(default_factory=dict)
 
     # -- parameters ------------------------------------------------------------------
-    def with_overrides(self, overrides: Optional[Mapping[str, Any]] = None, **more: Any) -> "Concept":
-        """A copy with parameter overrides (unknown names and non-numbers are errors)."""
+    def with_overrides(self, overrides: Optional[Mapping[str, Any]] = None, validate: bool = True,
+                       **more: Any) -> "Concept":
+        """A copy with parameter overrides (unknown names and non-numbers are errors). With
+        validate=False the copy is not resolved here: the caller resolves it once, for the
+        model kind it solves (orthograsp.evaluate), which validates that kind."""
         merged = dict(self.overrides)
         for key, value in {**(overrides or {}), **more}.items():
             merged[key] = _check_override(self.source, key, value, self.parameters)
         c = Concept(self.name, self.source, self.data, self.parameters, merged)
-        c.validate()
+        if validate:
+            c.validate()
         return c
 
     def effective_parameters(self, kind: str) -> Dict[str, float]:
