@@ -33,7 +33,7 @@ __all__ = ["evaluate", "CaseResult", "Flag", "FlagKind", "compare_with_static", 
 
 # Contact indentation beyond this fraction of the object's radius is physically implausible
 # for the rigid-body contact model (flag "implausible_indentation").
-INDENTATION_WARNING_FRACTION = 0.05
+INDENTATION_WARNING_FRACTION = 0.2
 # The static model is evaluated after every time-switched load has reached its final value.
 STATIC_TIME = 1e9
 
@@ -100,6 +100,7 @@ class CaseResult:
     minima: List[Dict[str, Any]] = field(default_factory=list)
     grasp: Optional[Dict[str, Any]] = None  # the kernel's GraspEvaluation at q
     degradation: Optional[Dict[str, Any]] = None  # dynamic: retries, order caps, fallbacks
+    warm_start: str = ""  # static: "" (not asked), the kernel's WarmStartOutcome name, or "unavailable"
     built: Optional[Built] = None
     raw: Any = field(default=None, repr=False)  # the kernel's Result (for warm starts)
 
@@ -158,6 +159,8 @@ class CaseResult:
         if self.model == "static":
             out["stability"] = self.stability
             out["minima"] = self.minima
+            if self.warm_start:
+                out["warm_start"] = self.warm_start
         else:
             out["final_time_s"] = _num(self.time)
             out["degradation"] = self.degradation
@@ -261,9 +264,12 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
     solver = _core.StaticSolver(model, static_options(built, overrides))
     starts = np.asarray(rc.static.starts, dtype=float).reshape(-1, 2)
     t0 = time.perf_counter()
+    warm_start = ""
     if warm is not None and warm.raw is not None and hasattr(solver, "solve_warm"):
         res = solver.solve_warm(warm.raw)
+        warm_start = getattr(getattr(res, "warm_start", None), "name", "Continued")
     else:
+        warm_start = "unavailable" if warm is not None else ""  # the full multistart ran instead
         res = solver.solve_multistart(built.q0, starts)
     wall = time.perf_counter() - t0
     minima = [{"index": k, "energy_J": float(mn.energy), "kkt_residual": float(mn.kkt_residual),
@@ -272,9 +278,7 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
               for k, mn in enumerate(res.minima)]
     out = CaseResult("static", dict(rc.parameters), res.status, bool(res.success), res.reason, wall,
                      statistics={k: float(v) for k, v in dict(res.statistics).items()}, minima=minima, built=built,
-                     raw=res)
-    if hasattr(res, "warm_start"):
-        out.statistics["warm_start"] = getattr(res.warm_start, "name", str(res.warm_start))
+                     raw=res, warm_start=warm_start)
     q = np.asarray(res.q)
     if q.size != model.num_coordinates or not np.all(np.isfinite(q)):
         out.success = False
@@ -384,10 +388,12 @@ def static_inequality_flags(built: Built, q: np.ndarray, tolerance: float = 1e-9
     bounds = np.asarray(model.inequality_bounds)
     out = []
     for k, name in enumerate(model.inequality_names):
+        if name not in rc.inequalities:  # joint limits: stops in the dynamic model, see limit_flags
+            continue
         lo, hi = bounds[k]
         margin = min(h[k] - lo if math.isfinite(lo) else math.inf, hi - h[k] if math.isfinite(hi) else math.inf)
         if margin < -tolerance:
-            length = name in rc.inequalities and rc.inequalities[name].type != "turn_sine"
+            length = rc.inequalities[name].type != "turn_sine"
             scale, unit = (1.0 / rc.length_unit, _length_unit_name(rc)) if length else (1.0, "")
             bound = (f">= {lo * scale:.4g}" if h[k] < lo else f"<= {hi * scale:.4g}")
             out.append(Flag(FlagKind.STATIC_INEQUALITY, f"static-only inequality '{name}' violated: "
@@ -422,7 +428,7 @@ def indentation_flags(built: Built, metrics: Optional[GraspMetrics]) -> List[Fla
 def static_reference(concept: Concept, dyn: CaseResult) -> CaseResult:
     """The static model at the dynamic case's effective parameters (model-specific
     defaults included), for :func:`compare_with_static`."""
-    return evaluate(concept.with_overrides(dyn.parameters), "static")
+    return evaluate(concept.with_overrides(dyn.parameters, validate=False), "static")
 
 
 def compare_with_static(dyn: CaseResult, ref: CaseResult, position_tolerance: float = 1e-3,

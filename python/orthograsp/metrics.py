@@ -117,7 +117,7 @@ def _joint_centre(model, rc, q, joint: str) -> np.ndarray:
 
 def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[np.ndarray] = None) -> GraspMetrics:
     """The metrics of a configuration (static: v = None; dynamic: the final v), from the
-    kernel's contact reports and its grasp evaluation `grasp` at the same state."""
+    kernel's contact reports and its grasp evaluation `grasp` at the same state (t, q, v)."""
     q = np.asarray(q, dtype=float)
     reports = _core.contact_reports(model, t, q, v) if v is not None else _core.contact_reports(model, t, q)
     cd = contact_data(rc, reports)
