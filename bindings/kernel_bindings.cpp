@@ -65,6 +65,11 @@ void bind_kernel(py::module_& m) {
   m.def("joint_rates",
         [](const Model& md, const Vec& q, const Vec& v) { return joint_rates(md, finite(q, "q"), finite(v, "v")); },
         py::arg("model"), py::arg("q"), py::arg("v"));
+  m.def("cable_length",
+        [](const Model& md, const Vec& q, const std::string& name) {
+          return cable_length(md, finite(q, "q"), md.force_index(name));
+        },
+        py::arg("model"), py::arg("q"), py::arg("name"), "Length of cable `name` (m): the sum of its segment lengths.");
   m.def("constraint_residual", [](const Model& md, const Vec& q) { return constraint_residual(md, finite(q, "q")); },
         py::arg("model"), py::arg("q"), "Phi(q).");
   m.def("constraint_jacobian", [](const Model& md, const Vec& q) { return constraint_jacobian(md, finite(q, "q")); },

@@ -75,18 +75,20 @@ const char* force_type_name(ForceType t) {
     case ForceType::ConstantTorque: return "constant_torque";
     case ForceType::BodyHold: return "body_hold";
     case ForceType::JointHold: return "joint_hold";
+    case ForceType::Cable: return "cable";
   }
   return "?";
 }
 
-PressureProfile make_profile(const std::string& profile, double pressure, double start_value, double start_time,
-                             double end_time) {
-  PressureProfile p;
-  if (profile == "constant") p.kind = PressureProfile::Kind::Constant;
-  else if (profile == "linear") p.kind = PressureProfile::Kind::Linear;
-  else if (profile == "smooth") p.kind = PressureProfile::Kind::SmoothRamp;
-  else throw ModelError("unknown pressure profile '" + profile + "' (constant, linear, smooth)");
-  p.value = pressure;
+// `quantity` names the profile in errors ("pressure", "tension").
+TimeProfile make_profile(const std::string& quantity, const std::string& profile, double value, double start_value,
+                         double start_time, double end_time) {
+  TimeProfile p;
+  if (profile == "constant") p.kind = TimeProfile::Kind::Constant;
+  else if (profile == "linear") p.kind = TimeProfile::Kind::Linear;
+  else if (profile == "smooth") p.kind = TimeProfile::Kind::SmoothRamp;
+  else throw ModelError("unknown " + quantity + " profile '" + profile + "' (constant, linear, smooth)");
+  p.value = value;
   p.start_value = start_value;
   p.start_time = start_time;
   p.end_time = end_time;
@@ -209,7 +211,7 @@ void bind_model(py::module_& m) {
             f.a = parse_point(a);
             f.b = parse_point(b);
             f.area = area;
-            f.pressure = make_profile(profile, pressure, start_value, start_time, end_time);
+            f.pressure = make_profile("pressure", profile, pressure, start_value, start_time, end_time);
             s.forces.push_back(f);
           },
           py::arg("name"), py::arg("a"), py::arg("b"), py::arg("area"), py::arg("pressure"),
@@ -217,6 +219,21 @@ void bind_model(py::module_& m) {
           py::arg("end_time") = 0.0,
           "Pressure (Pa) x area (m^2) pushing a and b apart; profile constant, linear or smooth (C1) ramp "
           "from start_value at start_time to pressure at end_time.")
+      .def(
+          "add_cable",
+          [](ModelSpec& s, const std::string& name, const std::vector<std::string>& path, double tension,
+             const std::string& profile, double start_value, double start_time, double end_time) {
+            ForceSpec f;
+            f.name = name;
+            f.type = ForceType::Cable;
+            for (const auto& ref : path) f.path.push_back(parse_point(ref));
+            f.tension = make_profile("tension", profile, tension, start_value, start_time, end_time);
+            s.forces.push_back(f);
+          },
+          py::arg("name"), py::arg("path"), py::arg("tension"), py::arg("profile") = "constant",
+          py::arg("start_value") = 0.0, py::arg("start_time") = 0.0, py::arg("end_time") = 0.0,
+          "Cable pulled with tension (N) along the polyline of points path = ['body/point', ...] (>= 2): "
+          "V = T(t) L(q). Profile as add_actuator's.")
       .def(
           "add_constant_force",
           [](ModelSpec& s, const std::string& name, const std::string& point, const std::vector<double>& force) {
@@ -468,6 +485,12 @@ void bind_model(py::module_& m) {
              d["rest"] = f.spec.rest;
              d["damping"] = f.spec.damping;
              d["release_time"] = f.spec.release_time;
+             if (f.type == ForceType::Cable) {
+               std::vector<std::string> path;
+               for (const auto& p : f.spec.path) path.push_back(p.body + "/" + p.point);
+               d["path"] = path;
+               d["tension"] = f.spec.tension.value;
+             }
              return d;
            },
            py::arg("name"))

@@ -89,7 +89,8 @@ GglSystem::GglSystem(const Model& model)
   };
   for (int b = 0; b < nb; ++b) coupled(b, b) = true;
   for (const Joint& j : model.joints()) couple(j.body_a, j.body_b);
-  for (const Force& f : model.forces()) couple(f.body_a, f.body_b);
+  for (const Force& f : model.forces())
+    for (const auto& [a, b] : f.body_pairs) couple(a, b);
   for (const ContactPair& c : model.contacts()) couple(c.body_circle, c.body_segment);
 
   Eigen::Matrix<bool, -1, -1> nz = Eigen::Matrix<bool, -1, -1>::Constant(N, N, false);

@@ -92,6 +92,14 @@ template <class Visitor>
 void for_each_energy_term(const Model& m, double t, const VecRef& q, Visitor&& visit) {
   for (const Force& f : m.forces()) {
     if (!force_active(f, t)) continue;
+    if (f.type == ForceType::Cable) {
+      if (f.spec.tension.at(t) == 0.0) continue;
+      for (int k = 0; k + 1 < static_cast<int>(f.path_bodies.size()); ++k) {
+        const int bodies[2] = {f.path_bodies[k], f.path_bodies[k + 1]};
+        visit(bodies, [&f, k, t](const auto* x) { return detail::cable_segment_energy(f, k, t, x); });
+      }
+      continue;
+    }
     if ((f.type == ForceType::JointSpringDamper || f.type == ForceType::LinearSpringDamper) && f.spec.stiffness == 0.0)
       continue;
     const Joint* joint = f.joint >= 0 ? &m.joints()[f.joint] : nullptr;
@@ -117,7 +125,7 @@ template <class Visitor>
 void for_each_dissipative_term(const Model& m, double t, const VecRef& q, const VecRef& onset, Visitor&& visit) {
   for (const Force& f : m.forces()) {
     if (f.type == ForceType::PointActuator || f.type == ForceType::ConstantForce ||
-        f.type == ForceType::ConstantTorque || !force_active(f, t))
+        f.type == ForceType::ConstantTorque || f.type == ForceType::Cable || !force_active(f, t))
       continue;
     if (f.spec.damping == 0.0 && f.spec.angular_damping == 0.0) continue;
     const Joint* joint = f.joint >= 0 ? &m.joints()[f.joint] : nullptr;
@@ -221,6 +229,18 @@ VectorXd joint_rates(const Model& m, const VecRef& q, const VecRef& v) {
     s[k] = rate;
   }
   return s;
+}
+
+double cable_length(const Model& m, const VecRef& q, int force) {
+  check_sizes(m, q, "cable_length");
+  const Force& f = m.forces().at(force);
+  if (f.type != ForceType::Cable) throw ModelError("force element '" + f.name + "' is not a cable");
+  double length = 0.0;
+  for (int k = 0; k + 1 < static_cast<int>(f.path_bodies.size()); ++k) {
+    const int bodies[2] = {f.path_bodies[k], f.path_bodies[k + 1]};
+    length += add_value<2>(m, bodies, q, [&f, k](const auto* x) { return detail::cable_segment_length(f, k, x); });
+  }
+  return length;
 }
 
 // ---- constraints ---------------------------------------------------------------------

@@ -34,6 +34,17 @@ void require_bounds(const std::string& what, double lower, double upper) {
     fail(what, "lower limit " + std::to_string(lower) + " exceeds upper limit " + std::to_string(upper));
 }
 
+// A time profile: finite values and, for a ramp, a finite interval of positive length.
+void require_profile(const std::string& what, const std::string& field, const TimeProfile& p) {
+  require_finite(what, field, p.value);
+  require_finite(what, field + " start value", p.start_value);
+  if (p.kind != TimeProfile::Kind::Constant) {
+    require_finite(what, "ramp start time", p.start_time);
+    require_finite(what, "ramp end time", p.end_time);
+    if (!(p.end_time > p.start_time)) fail(what, "ramp end time must exceed its start time");
+  }
+}
+
 template <class T>
 void require_unique_names(const std::vector<T>& items, const std::string& kind) {
   std::set<std::string> seen;
@@ -45,7 +56,7 @@ void require_unique_names(const std::vector<T>& items, const std::string& kind) 
 
 }  // namespace
 
-double PressureProfile::at(double t) const {
+double TimeProfile::at(double t) const {
   if (kind == Kind::Constant || !(t < end_time)) return value;
   if (t <= start_time) return start_value;
   const double s = (t - start_time) / (end_time - start_time);
@@ -235,14 +246,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
         point_of(what, f.b, r.body_b, r.b);
         if (f.type == ForceType::PointActuator) {
           require_positive(what, "area", f.area);
-          const auto& p = f.pressure;
-          require_finite(what, "pressure", p.value);
-          require_finite(what, "pressure start value", p.start_value);
-          if (p.kind != PressureProfile::Kind::Constant) {
-            require_finite(what, "ramp start time", p.start_time);
-            require_finite(what, "ramp end time", p.end_time);
-            if (!(p.end_time > p.start_time)) fail(what, "ramp end time must exceed its start time");
-          }
+          require_profile(what, "pressure", f.pressure);
         } else if (f.rest < 0.0) {
           fail(what, "rest length must be >= 0");
         }
@@ -266,6 +270,37 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
         r.body_b = 0;
         require_finite(what, "torque", f.torque);
         break;
+      case ForceType::Cable: {
+        const std::string cable = "cable '" + f.name + "'";
+        if (f.path.size() < 2)
+          fail(cable, "needs at least 2 path points (got " + std::to_string(f.path.size()) + ")");
+        for (size_t k = 0; k < f.path.size(); ++k) {
+          int body = 0;
+          Eigen::Vector2d local;
+          point_of(cable + " path point " + std::to_string(k), f.path[k], body, local);
+          r.path_bodies.push_back(body);
+          r.path_points.push_back(local);
+        }
+        // A segment of zero length has no direction: the cable's force there is undefined.
+        // Points on one body keep their distance, so check those here; points on different
+        // bodies are checked where the kernel evaluates the cable.
+        for (size_t k = 0; k + 1 < f.path.size(); ++k)
+          if (r.path_bodies[k] == r.path_bodies[k + 1] && (r.path_points[k] - r.path_points[k + 1]).norm() <= 1e-12)
+            fail(cable, "path points " + std::to_string(k) + " ('" + f.path[k].body + "/" + f.path[k].point +
+                            "') and " + std::to_string(k + 1) + " ('" + f.path[k + 1].body + "/" +
+                            f.path[k + 1].point + "') coincide: the cable direction is undefined there");
+        require_profile(cable, "tension", f.tension);
+        if (f.tension.value < 0.0 || f.tension.start_value < 0.0) fail(cable, "tension must be >= 0 (a cable only pulls)");
+        if (f.damping != 0.0 || f.stiffness != 0.0) fail(cable, "a cable has no stiffness or damping");
+        r.body_a = r.path_bodies.front();
+        r.body_b = r.path_bodies.back();
+        break;
+      }
+    }
+    if (f.type == ForceType::Cable) {
+      for (size_t k = 0; k + 1 < r.path_bodies.size(); ++k) r.body_pairs.emplace_back(r.path_bodies[k], r.path_bodies[k + 1]);
+    } else {
+      r.body_pairs.emplace_back(r.body_a, r.body_b);
     }
     // A load or a body hold on ground would do nothing; a joint hold acts on both of the
     // joint's bodies, one of which may be ground.

@@ -26,6 +26,8 @@ double reference_energy(const Model& model, const VectorXd& q0, double length_sc
     const ForceSpec& p = f.spec;
     if (f.type == ForceType::PointActuator)
       energy = std::max(energy, std::abs(p.pressure.at(kStaticTime) * p.area) * 10.0 * length_scale);
+    else if (f.type == ForceType::Cable)
+      energy = std::max(energy, std::abs(p.tension.at(kStaticTime)) * 10.0 * length_scale);
     else if (f.type == ForceType::ConstantForce)
       energy = std::max(energy, p.force.norm() * 10.0 * length_scale);
     else if (f.type == ForceType::ConstantTorque)
@@ -119,7 +121,8 @@ StaticProblem::StaticProblem(const Model& model, const VectorXd& q_start, const 
     for (int c : cols) jacobian_structure_.push_back({num_equalities() + k, c});
     couple({in.body[0], in.body[1], in.body[2]});
   }
-  for (const Force& f : model.forces()) couple({f.body_a, f.body_b});
+  for (const Force& f : model.forces())
+    for (const auto& [a, b] : f.body_pairs) couple({a, b});
   for (const ContactPair& c : model.contacts()) couple({c.body_circle, c.body_segment});
   for (int v = 0; v < num_variables(); ++v) hess.insert({v, v});  // room for Ipopt's regularisation
   hessian_structure_.assign(hess.begin(), hess.end());

@@ -173,6 +173,40 @@ TEST_CASE(linear_spring_and_actuator_energy_is_their_work) {
   }
 }
 
+TEST_CASE(cable_energy_is_its_work) {
+  // A cable from the ground point G over a/p to b/p, tension ramped linearly 0 -> 10 N over
+  // [0, 1] s and evaluated at t = 0.5 s (T = 5 N). The force, written from the physics: each
+  // path point is pulled towards its neighbours with T along each segment.
+  ModelSpec s = base();
+  ForceSpec f;
+  f.name = "tendon";
+  f.type = ForceType::Cable;
+  f.path = {{"ground", "G"}, {"a", "p"}, {"b", "p"}};
+  f.tension.kind = TimeProfile::Kind::Linear;
+  f.tension.value = 10.0;
+  f.tension.start_time = 0.0;
+  f.tension.end_time = 1.0;
+  s.forces.push_back(f);
+  const Model m(s);
+  const int A = m.body_index("a"), B = m.body_index("b");
+  const int pG = m.point_index("ground", "G"), pA = m.point_index("a", "p"), pB = m.point_index("b", "p");
+  const double T = 5.0;
+  const Path path = default_path(m);
+  const double W = work(path, [&](const VectorXd& q, const VectorXd& v) {
+    const V2 g = point_position(m, q, pG), a = point_position(m, q, pA), b = point_position(m, q, pB);
+    const V2 Fa = T * ((g - a).normalized() + (b - a).normalized());
+    const V2 Fb = T * (a - b).normalized();
+    return Fa.dot(material_velocity(m, q, v, A, a)) + Fb.dot(material_velocity(m, q, v, B, b));
+  });
+  check_balance(m, path, 0.5, W, "cable");
+  // V = T L exactly, and L is the sum of the segment lengths.
+  const VectorXd q = path.q1;
+  const double L = (point_position(m, q, pA) - point_position(m, q, pG)).norm() +
+                   (point_position(m, q, pB) - point_position(m, q, pA)).norm();
+  CHECK_NEAR(cable_length(m, q, m.force_index("tendon")), L, 1e-15);
+  CHECK_NEAR(potential_energy(m, 0.5, q), T * L, 1e-13);
+}
+
 TEST_CASE(constant_loads_and_holds_energy_is_their_work) {
   for (int variant = 0; variant < 4; ++variant) {
     ModelSpec s = base();

@@ -1,5 +1,5 @@
 // Every derivative the kernel provides against central finite differences, on a model
-// that uses every joint, force element, contact law and inequality type, at random
+// that uses every joint, force element (cable included), contact law and inequality type, at random
 // states, at states near the segment ends and near the case boundaries of Eq 6.
 //
 // Tolerance: |analytic - FD| <= 1e-6 * (1 + max|analytic|) per matrix, with FD step
@@ -121,7 +121,7 @@ ModelSpec kitchen_sink() {
   f.a = {"ground", "G"};
   f.b = {"slider", "eye"};
   f.area = 5e-5;
-  f.pressure.kind = PressureProfile::Kind::SmoothRamp;
+  f.pressure.kind = TimeProfile::Kind::SmoothRamp;
   f.pressure.value = 1.25e6;
   f.pressure.start_time = 0.0;
   f.pressure.end_time = 1.0;
@@ -158,6 +158,16 @@ ModelSpec kitchen_sink() {
   f.stiffness = 2.0;
   f.damping = 0.05;
   f.release_time = 1.0;
+  s.forces.push_back(f);
+  f = ForceSpec{};
+  f.name = "tendon";  // over a ground guide, two points on the arm, the disk and the link
+  f.type = ForceType::Cable;
+  f.path = {{"ground", "S"}, {"arm", "mid"}, {"arm", "tip"}, {"disk", "rim"}, {"link", "b"}};
+  f.tension.kind = TimeProfile::Kind::SmoothRamp;
+  f.tension.start_value = 2.0;
+  f.tension.value = 8.0;
+  f.tension.start_time = 0.0;
+  f.tension.end_time = 1.0;
   s.forces.push_back(f);
 
   ShapeSpec circle{"disk_shape", "disk", ShapeType::Circle, {0, 0}, {0, 0}, 0.02};
@@ -336,6 +346,30 @@ TEST_CASE(force_derivatives) {
     // At rest only the conservative part remains: f(t, q, 0) = -grad V.
     const VectorXd f0 = generalized_forces(m, s.t, s.q, VectorXd::Zero(s.q.size()), s.onset);
     check_small(rel_err(f0, -potential_gradient(m, s.t, s.q)), "f(q, 0) = -grad V", s.label);
+  }
+}
+
+TEST_CASE(cable_length_derivative) {
+  // The cable's own length (metrics) is V / T: its gradient is the cable's part of grad V.
+  const Model m(kitchen_sink());
+  const int k = m.force_index("tendon");
+  for (const auto& s : test_states(m)) {
+    const double L = cable_length(m, s.q, k);
+    CHECK(L > 0.0 && std::isfinite(L));
+    ModelSpec only = m.spec();  // the same bodies and joints, no other energy
+    only.forces = {m.forces()[k].spec};
+    only.contacts.clear();
+    only.inequalities.clear();
+    for (auto& j : only.joints) j.stop_stiffness = j.stop_damping = 0.0;
+    const Model cable_only(only);
+    const double T = m.forces()[k].spec.tension.at(s.t);
+    CHECK_NEAR(potential_energy(cable_only, s.t, s.q), T * L, 1e-12 * (1.0 + T * L));
+    const MatrixXd gfd = fd_jacobian(
+        [&](const VectorXd& q) { return VectorXd::Constant(1, T * cable_length(m, q, k)); }, s.q);
+    check_small(rel_err(potential_gradient(cable_only, s.t, s.q).transpose(), gfd), "grad (T L)", s.label);
+    check_small(rel_err(potential_hessian(cable_only, s.t, s.q),
+                        fd_jacobian([&](const VectorXd& q) { return potential_gradient(cable_only, s.t, q); }, s.q)),
+                "Hess (T L)", s.label);
   }
 }
 

@@ -5,7 +5,7 @@
 // Conventions (SI): q = (x, y, phi) of each non-ground body's centre of mass, stacked;
 // v = dq/dt. Phi(q) = 0 are the joint equations, Phi_q their Jacobian,
 // Phi_q qddot = gamma. M qddot + Phi_q^T lambda = f(t, q, v) is the motion equation, with
-// f = -grad V(t, q) + D(t, q, v): V the potential energy (springs, contact elasticity,
+// f = -grad V(t, q) + D(t, q, v): V the potential energy (springs, contact elasticity, cables T L,
 // minus actuator work F l, holds, joint stops) and D the dissipative forces (dampers,
 // contact hysteresis, friction), D(t, q, 0) = 0.
 //
@@ -33,6 +33,9 @@ Eigen::Vector2d body_point_position(const Model& m, const VecRef& q, int body, c
 // Joint coordinates (revolute: phi_B - phi_A; prismatic, pin-in-slot: slide; weld: NaN).
 VectorXd joint_coordinates(const Model& m, const VecRef& q);
 VectorXd joint_rates(const Model& m, const VecRef& q, const VecRef& v);
+// Length of cable `force` (m): the sum of its segment lengths. Throws ModelError if the
+// element is not a cable or two consecutive path points coincide.
+double cable_length(const Model& m, const VecRef& q, int force);
 
 // ---- constraints ---------------------------------------------------------------
 VectorXd constraint_residual(const Model& m, const VecRef& q);              // Phi, size m

@@ -50,6 +50,12 @@ struct Force {
   int body_a = 0, body_b = 0;  // slots the element acts on (ground where unused)
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
   int joint = -1;
+  // Cable: the path's bodies and points (relative to each body's centre of mass).
+  std::vector<int> path_bodies;
+  std::vector<Eigen::Vector2d> path_points;
+  // Body pairs whose coordinates the element couples (sparsity patterns): (body_a, body_b),
+  // or every segment of a cable.
+  std::vector<std::pair<int, int>> body_pairs;
   ForceSpec spec;  // physical constants (stiffness, damping, pressure, ...)
 };
 

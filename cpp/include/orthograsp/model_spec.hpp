@@ -56,12 +56,12 @@ struct JointSpec {
   double stop_damping = 0.0;    // N s/m or N m s/rad
 };
 
-// Actuator pressure as a function of time.
-struct PressureProfile {
+// A drive as a function of time: an actuator's pressure (Pa) or a cable's tension (N).
+struct TimeProfile {
   enum class Kind { Constant, Linear, SmoothRamp };
   Kind kind = Kind::Constant;
-  double start_value = 0.0;  // Pa, before start_time (ramps only)
-  double value = 0.0;        // Pa, the final (or constant) pressure
+  double start_value = 0.0;  // before start_time (ramps only)
+  double value = 0.0;        // the final (or constant) value
   double start_time = 0.0, end_time = 0.0;  // s, the ramp interval
   double at(double t) const;
 };
@@ -74,6 +74,7 @@ enum class ForceType {
   ConstantTorque,      // on a body
   BodyHold,            // holds a body point at a position and the body at an angle until release
   JointHold,           // holds a joint coordinate at a value until release
+  Cable,               // tension T(t) along a polyline of body points: V = T(t) L(q)
 };
 
 // One force element; each type reads only the fields its comment names.
@@ -87,7 +88,9 @@ struct ForceSpec {
   double rest = 0.0;       // rest length (m) or rest coordinate (rad or m); hold target coordinate
   double damping = 0.0;    // N s/m or N m s/rad
   double area = 0.0;       // m^2, PointActuator
-  PressureProfile pressure;
+  TimeProfile pressure;                 // Pa, PointActuator
+  std::vector<PointRef> path;           // Cable: >= 2 points; consecutive ones must not coincide
+  TimeProfile tension;                  // N, Cable (>= 0: a cable only pulls)
   Eigen::Vector2d force = Eigen::Vector2d::Zero();   // N, ConstantForce
   double torque = 0.0;                               // N m, ConstantTorque
   Eigen::Vector2d target = Eigen::Vector2d::Zero();  // m, BodyHold target of point a

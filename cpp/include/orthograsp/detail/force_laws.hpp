@@ -1,5 +1,5 @@
 // Force elements, written once for any scalar type. Each element has
-//  - an energy V_e(t, x) (springs, contact elasticity, minus actuator work, holds), and
+//  - an energy V_e(t, x) (springs, contact elasticity, minus actuator work, cables, holds), and
 //  - a dissipative generalized force D_e(t, x, xdot) (dampers, contact hysteresis,
 //    friction) that vanishes at xdot = 0,
 // so that the kernel's generalized force is f = -grad V + D and the static and dynamic
@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "orthograsp/detail/contact_geometry.hpp"
 #include "orthograsp/detail/joint_residuals.hpp"
@@ -97,6 +98,7 @@ S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
       return -(p.force.x() * pa.x + p.force.y() * pa.y);
     }
     case ForceType::ConstantTorque: return -p.torque * x[2];
+    case ForceType::Cable: break;  // one term per segment: cable_segment_energy
     case ForceType::BodyHold: {
       if (!hold_active(p, t)) return S(0.0);
       const Pose<S> A(x);
@@ -147,6 +149,30 @@ void force_dissipative(const Force& f, const Joint* joint, double t, const S* x,
     default:
       break;
   }
+}
+
+// ---- cable: segment k from path point k (slot 0) to path point k + 1 (slot 1) ----------
+// Below this length (m) a segment has no usable direction (its Hessian goes like T / length).
+constexpr double kCableMinSegment = 1e-12;
+
+template <class S>
+S cable_segment_length(const Force& f, int k, const S* x) {
+  const Pose<S> A(x), B(x + 3);
+  const Vec<S> d = B.point(f.path_points[k + 1]) - A.point(f.path_points[k]);
+  if (!(value(dot(d, d)) > kCableMinSegment * kCableMinSegment)) {
+    const PointRef& a = f.spec.path[k];
+    const PointRef& b = f.spec.path[k + 1];
+    throw ModelError("cable '" + f.name + "': path points " + std::to_string(k) + " ('" + a.body + "/" + a.point +
+                     "') and " + std::to_string(k + 1) + " ('" + b.body + "/" + b.point +
+                     "') coincide at this state: the cable direction is undefined there");
+  }
+  return norm(d);
+}
+
+// V = T(t) |p_{k+1} - p_k|: pulling with tension T does work -T dL.
+template <class S>
+S cable_segment_energy(const Force& f, int k, double t, const S* x) {
+  return f.spec.tension.at(t) * cable_segment_length(f, k, x);
 }
 
 // ---- contact: circle (slot 0) against segment (slot 1) ---------------------------
