@@ -184,7 +184,8 @@ def write_compare_md(table, path: Path, concepts: Sequence[Concept]) -> str:
                      f"{_f(100 * s['static_dynamic_max_rel_diff'], '{:.2g} %')} |")
     lines += ["", f"Means are over the cases that hold, in the {'static' if 'static' in models else 'dynamic'} "
               "model where it ran. 'static vs dynamic' is the largest relative F_hold difference over the cases "
-              "both models hold.", "", "## Concepts", ""]
+              "both models hold; each model runs at the concept's own parameter values for it (a concept may, "
+              "for example, give its dynamic model a softer contact).", "", "## Concepts", ""]
     for s in ranking:
         lines.append(f"- **{s['concept']}**: {desc.get(s['concept']) or '(no description)'}")
         for f in s["failed"]:

@@ -17,7 +17,8 @@ def with_cable(tmp_path, body: str):
 @pytest.mark.parametrize("body, field, reason", [
     ('path = ["ground/O"]\ntension = 10', "cables.flexor.path", "at least 2 points"),
     ('path = ["ground/O", "PP/nowhere"]\ntension = 10', "cables.flexor.path[1]", "unknown point 'PP/nowhere'"),
-    ('path = ["ground/O", "PP/O", "PP/PIP"]\ntension = 10', "cables.flexor.path[2]", "on the same body"),
+    ('path = ["PP/O", "PP/PIP"]\ntension = 10', "cables.flexor.path", "every point is on body 'PP'"),
+    ('path = ["ground/O", "PP/O", "PP/O"]\ntension = 10', "cables.flexor.path[2]", "twice in a row"),
     ('path = ["ground/O", "PP/PIP"]\ntension = -1', "cables.flexor.tension", "must be >= 0"),
     ('path = ["ground/O", "PP/PIP"]', "cables.flexor.tension", "missing field"),
     ('path = ["ground/O", "PP/PIP"]\ntension = 1\nlength = 3', "cables.flexor.length", "unknown field"),
@@ -40,3 +41,11 @@ def test_cable_is_read_in_si_with_its_profile(tmp_path):
         assert cable.path == ["ground/H", "PP/C", "IP/DIP"] and cable.tension == 40.0
         assert (cable.dynamic_profile, cable.ramp_start, cable.ramp_end) == ("smooth", 0.0, 0.1)
     assert load_concept("lever").resolve("static").cables == {}
+
+
+def test_guides_on_one_body_split_the_path_into_spans():
+    from orthograsp.concepts.cables import RCable
+    c = RCable("flexor", ["ground/a", "PP/g1", "PP/g2", "IP/g3", "IP/g4", "DP/end"], 40.0, "constant", 0.0, 0.0)
+    assert c.spans() == [["ground/a", "PP/g1"], ["PP/g2", "IP/g3"], ["IP/g4", "DP/end"]]
+    assert c.span_names() == ["flexor", "flexor:2", "flexor:3"]
+    assert RCable("t", ["ground/a", "PP/b", "IP/c"], 1.0, "constant", 0.0, 0.0).spans() == [["ground/a", "PP/b", "IP/c"]]

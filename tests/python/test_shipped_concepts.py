@@ -5,10 +5,12 @@ import pytest
 from orthograsp.concepts import load_concept, shipped_concepts
 from orthograsp.sweep import evaluate_case, metric_columns
 
-# concept -> (parameter sets that hold, relative static/dynamic F_hold tolerance); measured ~1e-7
+# concept -> (parameter sets that hold, relative static/dynamic F_hold tolerance). Measured:
+# lever ~1e-7; tendon_glove 7e-6 and 3.5e-5 (its DIP rests on the limit: a hard inequality in the
+# static model, a 1000 N*m/rad stop in the dynamic one, ~0.03 deg deep)
 HOLDING = {
     "lever": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}], 1e-4),
-    "tendon_glove": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}], 1e-4),
+    "tendon_glove": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}], 2e-4),
 }
 
 

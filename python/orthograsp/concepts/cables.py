@@ -13,9 +13,13 @@ ramp_start = 0.0                   #   ramp_start to the tension at ramp_end, ti
 ramp_end = 0.1
 ```
 
-Consecutive points must lie on different bodies (a segment within one body has a fixed
-length and does nothing). Read by :func:`read_cables` when a concept is resolved, added to
-a model by :func:`add_cables`.
+Guides are frictionless, so two consecutive guides on one body hold a segment of fixed
+length: it adds a constant to L and nothing to the forces. Such a path is handed to the
+kernel (whose cable element wants consecutive points on different bodies) as its spans
+between those guides, each a cable with the same tension: ``flexor``, ``flexor:2``, ... for
+the path above (anchor->g1, g2->g3, g4->end); the potential is the same up to that
+constant. Read by :func:`read_cables` when a concept is resolved, added to a model by
+:func:`add_cables`.
 """
 from __future__ import annotations
 
@@ -37,6 +41,23 @@ class RCable:
     ramp_start: float  # s
     ramp_end: float  # s
 
+    def spans(self) -> List[List[str]]:
+        """The path cut where two consecutive points are on one body (a fixed-length segment)."""
+        out = [[self.path[0]]]
+        for prev, ref in zip(self.path, self.path[1:]):
+            if _body(prev) == _body(ref):
+                out.append([ref])
+            else:
+                out[-1].append(ref)
+        return [s for s in out if len(s) >= 2]
+
+    def span_names(self) -> List[str]:
+        return [self.name if k == 0 else f"{self.name}:{k + 1}" for k in range(len(self.spans()))]
+
+
+def _body(ref: str) -> str:
+    return ref.split("/")[0]
+
 
 def read_cables(r: Any, table: Any, check_point: Callable[[str, str], None]) -> Dict[str, RCable]:
     """The ``[cables]`` section, validated (r: the schema's field reader, in the file's units)."""
@@ -52,9 +73,11 @@ def read_cables(r: Any, table: Any, check_point: Callable[[str, str], None]) -> 
         for i, ref in enumerate(points):
             check_point(ref, f"{path}.path[{i}]")
         for i in range(1, len(points)):
-            if points[i - 1].split("/")[0] == points[i].split("/")[0]:
-                raise r.error(f"{path}.path[{i}]", f"'{points[i - 1]}' and '{points[i]}' are on the same body: "
-                                                   "a segment within one body never changes length")
+            if points[i - 1] == points[i]:
+                raise r.error(f"{path}.path[{i}]", f"'{points[i]}' twice in a row (a segment of zero length)")
+        if all(_body(a) == _body(b) for a, b in zip(points, points[1:])):
+            raise r.error(f"{path}.path", f"every point is on body '{_body(points[0])}': the cable's length never "
+                                          "changes, so it does nothing")
         tension = r.number(ct, "tension", path, "force", nonnegative=True)
         profile = r.string(ct, "dynamic_profile", path, _PROFILES, default="constant")
         t0 = r.number(ct, "ramp_start", path, "time", default=0.0)
@@ -68,8 +91,9 @@ def read_cables(r: Any, table: Any, check_point: Callable[[str, str], None]) -> 
 def add_cables(spec: Any, cables: Dict[str, RCable], dynamic: bool) -> None:
     """Add the cables to a kernel ModelSpec (static model: the final tension, constant)."""
     for c in cables.values():
-        if dynamic and c.dynamic_profile != "constant":
-            spec.add_cable(c.name, c.path, c.tension, profile=c.dynamic_profile, start_value=0.0,
-                           start_time=c.ramp_start, end_time=c.ramp_end)
-        else:
-            spec.add_cable(c.name, c.path, c.tension)
+        for name, span in zip(c.span_names(), c.spans()):
+            if dynamic and c.dynamic_profile != "constant":
+                spec.add_cable(name, span, c.tension, profile=c.dynamic_profile, start_value=0.0,
+                               start_time=c.ramp_start, end_time=c.ramp_end)
+            else:
+                spec.add_cable(name, span, c.tension)
