@@ -354,7 +354,9 @@ def _solve_dynamic(built: Built) -> CaseResult:
         out.reason = f"settled, but not in a grasp: {out.grasp['explanation']}"
     out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final, v=out.v)
     try:
-        out.checks = equilibrium_checks(rc, model, q, out.grasp, t_final)
+        # the equilibrium is checked at rest: damping and friction of the residual speeds excluded
+        at_rest = _grasp_dict(_core.evaluate_grasp(model, t_final, q))
+        out.checks = equilibrium_checks(rc, model, q, at_rest, t_final)
     except ValueError:
         out.checks = None
     out.flags += limit_flags(built, q) + static_inequality_flags(built, q) + indentation_flags(built, out.metrics)
