@@ -11,9 +11,12 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from orthograsp.animate import run_with_history, save_frame
-from orthograsp.concepts import build, exemplary
-from orthograsp.rom import range_of_motion, write_rom
+import matplotlib
+
+matplotlib.use("Agg")  # files only
+from orthograsp.animate import run_with_history, save_frame  # noqa: E402
+from orthograsp.concepts import build, exemplary  # noqa: E402
+from orthograsp.rom import range_of_motion, write_rom  # noqa: E402
 
 
 def main() -> None:

@@ -24,15 +24,12 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-import matplotlib
+import matplotlib.pyplot as plt
+from matplotlib import animation
+from matplotlib.ticker import LogLocator, NullLocator
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib import animation  # noqa: E402
-from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
-
-from . import _core  # noqa: E402
-from .roles import role  # noqa: E402
+from . import _core
+from .roles import role
 
 __all__ = ["WriterUnavailable", "check_writer", "Run", "run_with_history", "frame_times", "animate",
            "draw_frame", "save_frame", "multipliers_at", "DEFAULT_FRAMES", "DEFAULT_FPS"]

@@ -46,8 +46,10 @@ def add_show_result(show_parser) -> None:
 
 
 def _cmd_animate(args) -> int:
+    from .cli import CliError, _use_agg, parse_sets
+
+    _use_agg()
     from .animate import DEFAULT_FPS, DEFAULT_FRAMES, WriterUnavailable, animate, check_writer
-    from .cli import CliError, parse_sets
     from .concepts import build, load_concept
 
     try:
@@ -70,7 +72,9 @@ def _cmd_animate(args) -> int:
 
 
 def _cmd_rom(args) -> int:
-    from .cli import parse_sets
+    from .cli import _use_agg, parse_sets
+
+    _use_agg()
     from .concepts import load_concept
     from .rom import range_of_motion, write_rom
 

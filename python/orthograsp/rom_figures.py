@@ -6,12 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from .sheets import configuration_extent, draw_state  # noqa: E402
+from .sheets import configuration_extent, draw_state
 
 __all__ = ["angles_figure", "paths_figure"]
 

@@ -2,7 +2,8 @@
 per model series of a study (rows and columns = the study's two grid parameters).
 
 Drawing is generic: bodies are coloured by their declared colour or role (hand, orthosis,
-object, ground), else hand = bodies that carry a contact segment, orthosis = the rest.
+object, ground; figures.body_colour), else hand = bodies that carry a contact segment,
+orthosis = the rest. The backend is the caller's (the CLI picks Agg).
 Arrows: contact forces on the object (red) and the forces on the skin at the declared
 interfaces (green), both at the same scale in mm per N.
 """
@@ -14,20 +15,17 @@ from typing import Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
-import matplotlib
+import matplotlib.pyplot as plt
+from matplotlib.patches import Circle, Polygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
-
-from . import _core  # noqa: E402
-from .roles import role  # noqa: E402
+from . import _core
+from .figures import ROLE_COLOURS, body_colour
+from .roles import role
 
 __all__ = ["configuration_extent", "draw_state", "hand_outlines", "save_state", "series_sheets", "SHEET_SHAPE"]
 
 SHEET_SHAPE = (3, 3)
 PANEL_IN = (4.2, 3.6)  # inches per panel at 100 dpi: 420 x 360 px, 8-pt labels stay readable
-COLOURS = {"hand": "#f2c9a0", "orthosis": "#c0504d", "object": "#9ecae1", "ground": "#bbbbbb"}
 CONTACT_ARROW, INTERFACE_ARROW = "#d62728", "#2ca02c"
 
 
@@ -108,7 +106,8 @@ def draw_state(ax, built, q, t: float = 1e9, v=None, onset=None, force_scale_mm_
             continue
         pts = _outline_world(rc, model, q, name)
         kind = _body_role(rc, name)
-        col = getattr(body, "colour", None) or COLOURS.get(kind, "#888888")
+        declared = getattr(body, "colour", "") or getattr(body, "role", "")
+        col = body_colour(body) if declared else ROLE_COLOURS.get(kind, ROLE_COLOURS[""])
         if len(pts) >= 3:
             ax.add_patch(Polygon(pts, closed=True, facecolor=col, edgecolor="k", lw=0.6, alpha=alpha,
                                  zorder=2 if kind != "orthosis" else 3))
@@ -124,7 +123,7 @@ def draw_state(ax, built, q, t: float = 1e9, v=None, onset=None, force_scale_mm_
             ax.plot([pa[0], pb[0]], [pa[1], pb[1]], "-", color="#8c564b", lw=1.2, zorder=3)
         elif sh.body == obj and draw_object:
             c = (o + _rot(a) @ np.asarray(sh.a)) * 1e3
-            ax.add_patch(Circle(c, sh.radius * 1e3, facecolor=COLOURS["object"], edgecolor="#08519c", alpha=0.5,
+            ax.add_patch(Circle(c, sh.radius * 1e3, facecolor=ROLE_COLOURS["object"], edgecolor="#08519c", alpha=0.5,
                                 zorder=1))
     if v is None:
         reports = _core.contact_reports(model, t, q)
