@@ -68,7 +68,7 @@ class Run:
     q: np.ndarray
     v: np.ndarray
     kinetic_energy: np.ndarray
-    hold_force: np.ndarray  # N, F_hold at every history sample (the kernel's grasp evaluation)
+    hold_force: np.ndarray  # N, F_hold at every history sample
     stroke: np.ndarray  # m, the stroke joint's reported length at every sample
     release_time: float  # s, the last hold release (NaN: none)
     settle_time: float  # s, NaN when not settled
@@ -104,9 +104,14 @@ def run_with_history(built) -> Run:
     run = Run(built, res, t, q, v, np.asarray(h.kinetic_energy, dtype=float), np.zeros(t.size), np.zeros(t.size),
               max(releases) if releases else math.nan,
               float(res.time) if res.status == "settled" else math.nan, onsets)
+    obj = role(rc, "object")
     stroke_joint = role(rc, "stroke_joint")
+    nc = len(model.contact_names)
     for i in range(t.size):
-        run.hold_force[i] = _core.evaluate_grasp(model, t[i], q[i], v[i]).hold_force  # the kernel's F_hold
+        reps = _core.contact_reports(model, t[i], q[i], v[i], run.onset_at(t[i], nc))
+        run.hold_force[i] = sum(r.normal_force for r in reps
+                                if obj in (rc.shapes[rc.contacts[r.name].circle].body,
+                                           rc.shapes[rc.contacts[r.name].segment].body))
         if stroke_joint:
             j = rc.joints[stroke_joint]
             run.stroke[i] = j.from_kernel(float(np.asarray(_core.joint_coordinates(model, q[i]))[
