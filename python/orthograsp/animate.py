@@ -108,6 +108,8 @@ def run_with_history(built) -> Run:
     stroke_joint = role(rc, "stroke_joint")
     nc = len(model.contact_names)
     for i in range(t.size):
+        # the contacts' own reports with each one's onset velocity (the hysteresis laws need
+        # it; the kernel's grasp evaluation takes none and would use the floor mid-impact)
         reps = _core.contact_reports(model, t[i], q[i], v[i], run.onset_at(t[i], nc))
         run.hold_force[i] = sum(r.normal_force for r in reps
                                 if obj in (rc.shapes[rc.contacts[r.name].circle].body,
