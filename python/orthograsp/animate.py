@@ -29,7 +29,6 @@ from matplotlib import animation
 from matplotlib.ticker import LogLocator, NullLocator
 
 from . import _core
-from .roles import role
 
 __all__ = ["WriterUnavailable", "check_writer", "Run", "run_with_history", "frame_times", "animate",
            "draw_frame", "save_frame", "multipliers_at", "DEFAULT_FRAMES", "DEFAULT_FPS"]
@@ -104,8 +103,8 @@ def run_with_history(built) -> Run:
     run = Run(built, res, t, q, v, np.asarray(h.kinetic_energy, dtype=float), np.zeros(t.size), np.zeros(t.size),
               max(releases) if releases else math.nan,
               float(res.time) if res.status == "settled" else math.nan, onsets)
-    obj = role(rc, "object")
-    stroke_joint = role(rc, "stroke_joint")
+    obj = rc.roles.object
+    stroke_joint = rc.roles.stroke_joint
     nc = len(model.contact_names)
     for i in range(t.size):
         # the contacts' own reports with each one's onset velocity (the hysteresis laws need

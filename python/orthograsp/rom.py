@@ -36,7 +36,6 @@ import numpy as np
 from . import _core
 from .concepts import ConceptError
 from .concepts.builder import build_model, start_state
-from .roles import role
 
 __all__ = ["RomSettings", "RangeOfMotion", "rom_settings", "free_hand", "range_of_motion", "write_rom",
            "transmission_angle_deg"]
@@ -247,14 +246,13 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
     step = (step_mm if step_mm is not None else settings.step_mm) * 1e-3
     if not step > 0:
         raise ValueError("the stroke step must be > 0")
-    stroke_joint = role(rc0, "stroke_joint")
+    stroke_joint = rc0.roles.stroke_joint
     if not stroke_joint or stroke_joint not in rc0.joints or rc0.joints[stroke_joint].type != "prismatic":
-        where = "roles.stroke_joint" if getattr(rc0, "roles", None) is not None else "metrics.cylinder_joint"
-        raise ConceptError(concept.source, where, "rom needs a prismatic stroke joint")
+        raise ConceptError(concept.source, "roles.stroke_joint", "rom needs a prismatic stroke joint")
     rc = free_hand(rc0)
     model = build_model(rc)
     q0 = start_state(rc, model)
-    obj = role(rc, "object")
+    obj = rc.roles.object
     fixed = []
     if obj and obj != "ground":
         i = model.coordinate_index(obj)
@@ -311,7 +309,7 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
     rom = RangeOfMotion(concept.name, stroke_joint, [], 1e3 * s0, {}, {k: [] for k in settings.tips},
                         {k: [] for k in settings.transmission}, [], events, [], _Free(rc, model),
                         settings.min_transmission_deg)
-    act = rc.actuators.get(role(rc, "actuator") or "", None)
+    act = rc.actuators.get(rc.roles.actuator, None)
     lost = {}
     for s, q, lm, m_ in states:
         rom.stroke_mm.append(1e3 * s)

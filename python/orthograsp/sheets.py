@@ -20,7 +20,6 @@ from matplotlib.patches import Circle, Polygon
 
 from . import _core
 from .figures import ROLE_COLOURS, body_colour
-from .roles import role
 
 __all__ = ["configuration_extent", "draw_state", "hand_outlines", "save_state", "series_sheets", "SHEET_SHAPE"]
 
@@ -48,7 +47,7 @@ def _body_role(rc, name: str) -> str:
         return declared
     if name == "ground":
         return "ground"
-    if name == role(rc, "object"):
+    if name == rc.roles.object:
         return "object"
     hand = {sh.body for sh in rc.shapes.values() if sh.type == "segment"}  # contact surfaces: the hand
     return "hand" if name in hand else "orthosis"
@@ -100,7 +99,7 @@ def draw_state(ax, built, q, t: float = 1e9, v=None, onset=None, force_scale_mm_
     name -> {force_N, point_mm, normal_N, shear_N})."""
     rc, model = built.rc, built.model
     q = np.asarray(q, dtype=float)
-    obj = role(rc, "object")
+    obj = rc.roles.object
     for name, body in rc.bodies.items():
         if not body.outline or name == obj:
             continue
