@@ -19,6 +19,9 @@ from .schema import ConceptError, Resolved
 __all__ = ["GeometryError", "build_spec", "build_model", "start_state", "initial_guess", "Built", "build"]
 
 
+SPRING_PREFIX = "spring_"  # a concept spring's kernel element is named spring_<name>
+
+
 class GeometryError(ConceptError):
     """The concept's geometry cannot be assembled (loops do not close, wrong branch, limits)."""
 
@@ -47,7 +50,7 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
                             stop_stiffness=ks, stop_damping=cs)
     for sp in rc.springs.values():
         j = rc.joints[sp.joint]
-        s.add_joint_spring(f"spring_{sp.name}", sp.joint, sp.stiffness, rest=j.to_kernel(sp.rest),
+        s.add_joint_spring(f"{SPRING_PREFIX}{sp.name}", sp.joint, sp.stiffness, rest=j.to_kernel(sp.rest),
                            damping=sp.damping if dyn else 0.0)
     for a in rc.actuators.values():
         if dyn and a.dynamic_profile != "constant":

@@ -8,6 +8,10 @@ Numeric fields of a concept file may be written as strings such as
 functions in :data:`FUNCTIONS` are allowed. Attribute access, subscripts, lambdas,
 comprehensions, keyword arguments and every other construct are rejected, so an
 expression can never run arbitrary code.
+
+Evaluation has a budget (:mod:`.limits`): the text's length, the number of operations,
+and the magnitude of every intermediate value (a power is checked before it is
+computed, so ``((10**64)**64)**64`` fails at once instead of building a huge integer).
 """
 from __future__ import annotations
 
@@ -17,6 +21,8 @@ import math
 import operator
 import threading
 from typing import Callable, Dict, Mapping
+
+from .limits import MAX_EXPRESSION_LENGTH, MAX_EXPRESSION_OPERATIONS, MAX_MAGNITUDE, magnitude_problem
 
 __all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "names_in", "check_identifier"]
 
@@ -53,7 +59,7 @@ _COMPARE = {
     ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt, ast.GtE: operator.ge,
     ast.Eq: operator.eq, ast.NotEq: operator.ne,
 }
-_MAX_LENGTH = 500
+_LOG10_MAX_MAGNITUDE = math.log10(MAX_MAGNITUDE)
 
 
 def check_identifier(name: str) -> bool:
@@ -70,8 +76,8 @@ _PARSE_LOCK = threading.Lock()
 def _parse(text: str) -> ast.Expression:
     if not isinstance(text, str):
         raise ExpressionError(f"expected an expression string, got {type(text).__name__}")
-    if len(text) > _MAX_LENGTH:
-        raise ExpressionError(f"expression longer than {_MAX_LENGTH} characters")
+    if len(text) > MAX_EXPRESSION_LENGTH:
+        raise ExpressionError(f"expression longer than {MAX_EXPRESSION_LENGTH} characters")
     return _parse_cached(text.strip())
 
 
@@ -82,6 +88,8 @@ def _parse_cached(text: str) -> ast.Expression:
             return ast.parse(text, mode="eval")
     except SyntaxError as exc:
         raise ExpressionError(f"cannot parse expression {text!r}: {exc.msg}") from None
+    except (RecursionError, MemoryError):
+        raise ExpressionError(f"expression {text!r} is nested too deeply") from None
 
 
 def names_in(text: str) -> set:
@@ -94,16 +102,47 @@ def names_in(text: str) -> set:
     return out
 
 
+def _checked(value):
+    """An intermediate value within the magnitude budget (bool, int or float only)."""
+    if isinstance(value, bool):
+        return value
+    if not isinstance(value, (int, float)):
+        raise ExpressionError(f"the result is not a real number ({type(value).__name__})")
+    problem = magnitude_problem(value)
+    if problem:
+        raise ExpressionError(f"an intermediate value: {problem}" if problem != "is NaN"
+                              else "an intermediate value is NaN")
+    return value
+
+
+def _power(base, exponent):
+    """base ** exponent, refused before computing when |result| would exceed the limit."""
+    if isinstance(base, (int, float)) and isinstance(exponent, (int, float)) and math.isfinite(exponent):
+        b = abs(base)
+        if b not in (0, 1) and math.isfinite(b) and math.log10(b) * exponent > _LOG10_MAX_MAGNITUDE:
+            raise ExpressionError(f"power too large (|result| would exceed {MAX_MAGNITUDE:g})")
+    return operator.pow(base, exponent)
+
+
 def evaluate(text: str, variables: Mapping[str, float]) -> float:
     """Evaluate ``text`` with ``variables``; returns a float (booleans become 0.0/1.0)."""
     tree = _parse(text)
+    steps = [0]
 
     def ev(node: ast.AST):
+        steps[0] += 1
+        if steps[0] > MAX_EXPRESSION_OPERATIONS:
+            raise ExpressionError(f"more than {MAX_EXPRESSION_OPERATIONS} operations")
+        return _checked(step(node))
+
+    def step(node: ast.AST):
         if isinstance(node, ast.Expression):
             return ev(node.body)
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise ExpressionError(f"only numbers are allowed as literals, not {node.value!r}")
+            if isinstance(node.value, float) and math.isinf(node.value):
+                raise ExpressionError(f"literal beyond the limit of {MAX_MAGNITUDE:g} (write 'inf' for infinity)")
             return node.value
         if isinstance(node, ast.Name):
             if node.id in variables:
@@ -115,8 +154,8 @@ def evaluate(text: str, variables: Mapping[str, float]) -> float:
             raise ExpressionError(f"unknown name '{node.id}'")
         if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
             left, right = ev(node.left), ev(node.right)
-            if isinstance(node.op, ast.Pow) and abs(right) > 64:
-                raise ExpressionError("exponent too large (|exponent| > 64)")
+            if isinstance(node.op, ast.Pow):
+                return _power(left, right)
             return _BINARY[type(node.op)](left, right)
         if isinstance(node, ast.BinOp) and isinstance(node.op, ast.BitXor):
             raise ExpressionError("'^' is not allowed: write powers as '**'")
@@ -153,7 +192,8 @@ def evaluate(text: str, variables: Mapping[str, float]) -> float:
         raise
     except (ArithmeticError, ValueError, TypeError) as exc:
         raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
+    except RecursionError:
+        raise ExpressionError(f"expression {text!r} is nested too deeply") from None
     if isinstance(value, bool):
         return 1.0 if value else 0.0
-    value = float(value)
-    return value
+    return float(value)

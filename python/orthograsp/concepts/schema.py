@@ -12,12 +12,12 @@ file, the field path (e.g. ``joints.mcp.lower``) and the reason.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from . import limits
 from .expressions import ExpressionError, check_identifier, evaluate
 
 __all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
@@ -29,6 +29,7 @@ class ConceptError(ValueError):
     """A concept file (or an override) is invalid. The message names file, field and reason."""
 
     def __init__(self, source: str, path: str, reason: str):
+        reason = reason if len(reason) <= 600 else reason[:600] + " ..."
         self.source, self.path, self.reason = source, path, reason
         where = f"{source}: {path}: " if path else f"{source}: "
         super().__init__(where + reason)
@@ -283,8 +284,9 @@ class _Reader:
                 raise self.error(path, str(exc)) from None
         else:
             raise self.error(path, f"expected a number or an expression string, got {type(value).__name__}")
-        if math.isnan(x):
-            raise self.error(path, "is NaN")
+        problem = limits.magnitude_problem(x)
+        if problem:
+            raise self.error(path, problem)
         return x
 
     def number(self, table: Mapping[str, Any], key: str, path: str, kind: str, default: Any = None,
@@ -302,7 +304,31 @@ class _Reader:
             raise self.error(p, f"must be > 0, got {x}")
         if nonnegative and not x >= 0:
             raise self.error(p, f"must be >= 0, got {x}")
-        return x * self._factor(kind)
+        return self.finite_product(p, x, self._factor(kind)) if math.isfinite(x) else x * self._factor(kind)
+
+    def finite_product(self, path: str, *factors: float) -> float:
+        """The product of the factors; an error naming the field if it overflows to inf."""
+        x = 1.0
+        try:
+            for f in factors:
+                x *= f
+        except OverflowError:
+            x = math.inf
+        if not math.isfinite(x):
+            raise self.error(path, "the value overflows in SI units")
+        return x
+
+    def integer(self, table: Mapping[str, Any], key: str, path: str, default: int, lo: int, hi: int) -> int:
+        """An integer field (a whole number, not a boolean) in [lo, hi]."""
+        p = f"{path}.{key}"
+        value = table.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(p, f"expected an integer, got {type(value).__name__}")
+        if not (math.isfinite(value) and value == math.floor(value)):
+            raise self.error(p, f"expected an integer, got {value}")
+        if not lo <= value <= hi:
+            raise self.error(p, f"must be in [{lo}, {hi}], got {value:g}")
+        return int(value)
 
     def _factor(self, kind: str) -> float:
         return 1.0 if kind == DIMENSIONLESS else self.units[kind]
@@ -398,8 +424,11 @@ class Concept:
         return values
 
     def validate(self) -> None:
+        """Resolve and check every model kind (see concepts/validation.py)."""
+        from .validation import validate_resolved  # it builds kernel models: imported late
+
         for kind in MODEL_KINDS:
-            self.resolve(kind)
+            validate_resolved(self.resolve(kind))
 
     # -- resolution ------------------------------------------------------------------
     def resolve(self, kind: str = "static") -> Resolved:
@@ -464,6 +493,8 @@ def _check_override(source: str, key: str, value: Any, known: Mapping[str, float
     value = float(value)
     if not math.isfinite(value):
         raise ConceptError(source, f"parameters.{key}", f"must be finite, got {value}")
+    if limits.magnitude_problem(value):
+        raise ConceptError(source, f"parameters.{key}", limits.magnitude_problem(value))
     return value
 
 
@@ -472,19 +503,18 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
 
     Raises :class:`ConceptError` for anything invalid (file, field path and reason)."""
     text, where = _read_source(source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConceptError(where, "", f"malformed TOML: {exc}") from None
     r = _Reader(where, {}, {})
+    data = limits.parse_toml(text, r.error)
+    limits.check_structure(data, r.error)
     for key in data:
         if key not in _TOP_LEVEL:
             raise r.error(key, f"unknown section (allowed: {', '.join(_TOP_LEVEL)})")
     head = r.table(data.get("concept"), "concept")
     r.keys(head, "concept", ("name", "schema_version", "description"), ("name", "schema_version"))
     name = r.string(head, "name", "concept")
-    if head["schema_version"] != 1:
-        raise r.error("concept.schema_version", f"unsupported version {head['schema_version']!r} (this is 1)")
+    version = head["schema_version"]
+    if isinstance(version, bool) or not isinstance(version, int) or version != 1:
+        raise r.error("concept.schema_version", f"unsupported version {version!r} (this is the integer 1)")
     params_table = r.table(data.get("parameters"), "parameters")
     parameters: Dict[str, float] = {}
     for key, value in params_table.items():
@@ -492,8 +522,8 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
             raise r.error(f"parameters.{key}", "not a valid parameter name (a Python-style identifier)")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise r.error(f"parameters.{key}", "a parameter must be a number (expressions go to [derived])")
-        if not math.isfinite(float(value)):
-            raise r.error(f"parameters.{key}", f"must be finite, got {value}")
+        if not math.isfinite(float(value)) or limits.magnitude_problem(value):
+            raise r.error(f"parameters.{key}", limits.magnitude_problem(value) or f"must be finite, got {value}")
         parameters[key] = float(value)
     for kind in MODEL_KINDS:
         section = data.get(kind) or {}
@@ -502,8 +532,10 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
         for key, value in kp.items():
             if key not in parameters:
                 raise r.error(f"{kind}.parameters.{key}", f"unknown parameter '{key}' (declare it in [parameters])")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
-                raise r.error(f"{kind}.parameters.{key}", "expected a finite number")
+            if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value))
+                    or limits.magnitude_problem(value)):
+                raise r.error(f"{kind}.parameters.{key}",
+                              f"expected a finite number within ±{limits.MAX_MAGNITUDE:g}")
     concept = Concept(name, where, data, parameters)
     concept = concept.with_overrides(overrides or {})  # validates both model kinds
     return concept
@@ -512,19 +544,14 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
 def _read_source(source: Any) -> Tuple[str, str]:
     if isinstance(source, Path) or (isinstance(source, str) and (source.endswith(".toml") or "/" in source)):
         path = Path(source)
-        try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except OSError as exc:
-            raise ConceptError(str(path), "", f"cannot read the file: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise ConceptError(str(path), "", "not a UTF-8 text file") from None
+        return limits.read_limited(path, lambda p, why: ConceptError(str(path), p, why)), str(path)
     if isinstance(source, str) and "\n" not in source:
         names = shipped_concepts()
         if source in names:
             text = resources.files(__package__).joinpath(source + ".toml").read_text(encoding="utf-8")
             return text, f"{source}.toml (shipped)"
         if Path(source).exists():
-            return Path(source).read_text(encoding="utf-8"), source
+            return limits.read_limited(Path(source), lambda p, why: ConceptError(source, p, why)), source
         raise ConceptError(source, "", f"no such file, and not a shipped concept ({', '.join(names)})")
     if isinstance(source, str):
         return source, "<string>"
@@ -565,7 +592,7 @@ def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
                 b.inertia = r.number(bt, "inertia", path, "inertia", positive=True)
             elif "length" in bt:
                 length = r.number(bt, "length", path, "length", positive=True)
-                b.inertia = b.mass * length**2 / 12.0
+                b.inertia = r.finite_product(f"{path}.length", b.mass, length, length, 1.0 / 12.0)
             else:
                 raise r.error(f"{path}.inertia", "missing field (give inertia, or length for m*l^2/12)")
         pts = r.table(bt.get("points", {}), f"{path}.points", required=False)
@@ -659,9 +686,10 @@ def _read_actuators(r, table, check_point) -> Dict[str, RActuator]:
             raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
         if "bore" in at:
             bore = r.number(at, "bore", path, "length", positive=True)
-            area = math.pi * bore**2 / 4.0
+            area = r.finite_product(f"{path}.bore", math.pi / 4.0, bore, bore)
         else:
-            area = r.number(at, "area", path, DIMENSIONLESS, positive=True) * r.units["length"] ** 2
+            area = r.finite_product(f"{path}.area", r.number(at, "area", path, DIMENSIONLESS, positive=True),
+                                    r.units["length"], r.units["length"])
         pressure = r.number(at, "pressure", path, "pressure", nonnegative=True)
         profile = r.string(at, "dynamic_profile", path, ("constant", "linear", "smooth"), default="constant")
         t0 = r.number(at, "ramp_start", path, "time", default=0.0)
@@ -719,7 +747,11 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
         n = r.number(merged, "exponent", where("exponent"), DIMENSIONLESS, default=1.5, positive=True)
         k_raw = r.number(merged, "stiffness", where("stiffness"), DIMENSIONLESS, positive=True)
         k_unit = r.units["_contact_stiffness_unit"]
-        k = k_raw * (1000.0**n if k_unit == "N/mm^n" else 1.0)
+        try:
+            k_scale = 1000.0**n if k_unit == "N/mm^n" else 1.0
+        except OverflowError:
+            k_scale = math.inf
+        k = r.finite_product(f"{where('stiffness')}.stiffness", k_raw, k_scale)
         cr = r.number(merged, "restitution", where("restitution"), DIMENSIONLESS, default=1.0)
         if not 0.0 < cr <= 1.0:
             raise r.error(f"{where('restitution')}.restitution", f"must be in (0, 1], got {cr}")
@@ -864,9 +896,10 @@ def _grid(r, spec, path) -> List[float]:
     a, b, s = (r.raw_number(v, f"{path}[{i}]") for i, v in enumerate(spec))
     if s == 0 or (b - a) / s < 0 or not all(map(math.isfinite, (a, b, s))):
         raise r.error(path, "step must be non-zero and point from start to stop")
-    n = int(math.floor((b - a) / s + 1e-9)) + 1
-    if n > 10000:
-        raise r.error(path, "more than 10000 grid values")
+    count = (b - a) / s + 1e-9
+    if not count < limits.MAX_GRID_POINTS:
+        raise r.error(path, f"more than {limits.MAX_GRID_POINTS} grid values")
+    n = int(math.floor(count)) + 1
     return [a + i * s for i in range(n)]
 
 
@@ -893,6 +926,9 @@ def _read_static(r, table, variables, units) -> RStatic:
     r.keys(ms, "static.multistart", ("x", "y", "keep"), ("x", "y"))
     xs, ys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
     keep = r.strings(ms, "keep", "static.multistart", default=[])
+    if len(xs) * len(ys) > limits.MAX_GRID_POINTS:
+        raise r.error("static.multistart", f"the grid has {len(xs)} x {len(ys)} = {len(xs) * len(ys)} points, "
+                                           f"more than the limit of {limits.MAX_GRID_POINTS}")
     starts = []
     for y in ys:
         for x in xs:
@@ -906,6 +942,8 @@ def _read_static(r, table, variables, units) -> RStatic:
                 starts.append((x * units["length"], y * units["length"]))
     if not starts:
         raise r.error("static.multistart", "the grid and keep rules leave no start")
+    if len(starts) > limits.MAX_STARTS:
+        raise r.error("static.multistart", f"{len(starts)} starts exceed the limit of {limits.MAX_STARTS}")
     va = r.table(t["validity"], "static.validity")
     r.keys(va, "static.validity", ("min_contact_force", "max_net_force_ratio", "closure_tolerance"))
     return RStatic(backend, stages, fixed, tol, kkt, ctol, starts,
@@ -926,4 +964,4 @@ def _read_dynamic(r, table) -> RDynamic:
                     r.number(t, "atol", "dynamic", DIMENSIONLESS, default=1e-9, positive=True),
                     r.string(t, "linear_solver", "dynamic", choices=("klu", "dense"), default="klu"),
                     r.number(t, "atol_algebraic", "dynamic", DIMENSIONLESS, default=1e-4, positive=True),
-                    int(r.number(t, "max_retries", "dynamic", DIMENSIONLESS, default=2, nonnegative=True)))
+                    r.integer(t, "max_retries", "dynamic", default=2, lo=0, hi=limits.MAX_RETRIES))

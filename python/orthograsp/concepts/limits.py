@@ -1,0 +1,116 @@
+"""Resource limits of the concept loader, each with an error naming the file and field.
+
+A concept file is untrusted input: it must not exhaust memory or time before the
+loader can say what is wrong with it. Every limit is written here once and documented
+in docs/limits.md:
+
+* the file: at most :data:`MAX_FILE_BYTES`, and a regular file (not a device or pipe);
+* its structure: nesting depth, entries per table, items per list, string length;
+* numbers: finite values within ±:data:`MAX_MAGNITUDE` (squares of such values stay
+  finite in double precision, so derived quantities such as bore² cannot overflow);
+* expressions (see :mod:`.expressions`): length, operations and magnitude;
+* the static multistart: grid points examined and starts kept.
+"""
+from __future__ import annotations
+
+import math
+import os
+import stat
+import tomllib
+from pathlib import Path
+from typing import Any, Callable
+
+__all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_TABLE_ENTRIES", "MAX_LIST_ITEMS", "MAX_STRING_LENGTH",
+           "MAX_MAGNITUDE", "MAX_EXPRESSION_LENGTH", "MAX_EXPRESSION_OPERATIONS", "MAX_GRID_POINTS",
+           "MAX_STARTS", "MAX_RETRIES", "read_limited", "parse_toml", "check_structure", "magnitude_problem"]
+
+MAX_FILE_BYTES = 1 << 20          # 1 MiB; the shipped exemplary is ~20 kB
+MAX_NESTING = 16                  # tables/lists inside each other; the exemplary needs 5
+MAX_TABLE_ENTRIES = 1000          # keys in one table (bodies, points, parameters, ...)
+MAX_LIST_ITEMS = 1000             # items in one list (outline points, keep rules, ...)
+MAX_STRING_LENGTH = 10_000        # characters in one string (descriptions included)
+MAX_MAGNITUDE = 1e100             # |x| of any finite number read or computed
+MAX_EXPRESSION_LENGTH = 500       # characters in one expression string
+MAX_EXPRESSION_OPERATIONS = 1000  # evaluation steps (tree nodes visited) of one expression
+MAX_GRID_POINTS = 10_000          # multistart grid points examined (x values * y values)
+MAX_STARTS = 1000                 # multistart starts kept after the keep rules
+MAX_RETRIES = 100                 # dynamic.max_retries
+
+Raise = Callable[[str, str], Exception]  # (field path, reason) -> the error to raise
+
+
+def read_limited(path: Path, fail: Raise) -> str:
+    """The text of a regular file of at most MAX_FILE_BYTES, read with that cap (a file
+    growing while read cannot get past it); ``fail("", reason)`` builds the error."""
+    try:
+        info = os.stat(path)
+    except OSError as exc:
+        raise fail("", f"cannot read the file: {exc.strerror}") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise fail("", "not a regular file (devices, pipes and directories are not read)")
+    if info.st_size > MAX_FILE_BYTES:
+        raise fail("", f"file of {info.st_size} bytes exceeds the limit of {MAX_FILE_BYTES} bytes")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise fail("", f"cannot read the file: {exc.strerror}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise fail("", f"file exceeds the limit of {MAX_FILE_BYTES} bytes")
+    return decode(data, fail)
+
+
+def decode(data: bytes, fail: Raise) -> str:
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise fail("", "not a UTF-8 text file") from None
+
+
+def parse_toml(text: str, fail: Raise) -> dict:
+    """tomllib.loads with the size limit; nesting beyond the parser's recursion is an error."""
+    if len(text) > MAX_FILE_BYTES:  # text given directly (not from a file)
+        raise fail("", f"text of {len(text)} characters exceeds the limit of {MAX_FILE_BYTES}")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise fail("", f"malformed TOML: {exc}") from None
+    except RecursionError:
+        raise fail("", f"nested too deeply (the limit is {MAX_NESTING} levels)") from None
+
+
+def check_structure(data: Any, fail: Raise) -> None:
+    """Depth, table sizes, list lengths and string lengths of parsed TOML data."""
+    stack = [(data, "", 0)]
+    while stack:
+        value, path, depth = stack.pop()
+        if depth > MAX_NESTING:
+            raise fail(path, f"nested deeper than {MAX_NESTING} levels")
+        if isinstance(value, dict):
+            if len(value) > MAX_TABLE_ENTRIES:
+                raise fail(path, f"table of {len(value)} entries exceeds the limit of {MAX_TABLE_ENTRIES}")
+            for key, item in value.items():
+                if len(key) > MAX_STRING_LENGTH:
+                    raise fail(path, f"key of {len(key)} characters exceeds the limit of {MAX_STRING_LENGTH}")
+                stack.append((item, f"{path}.{key}" if path else key, depth + 1))
+        elif isinstance(value, list):
+            if len(value) > MAX_LIST_ITEMS:
+                raise fail(path, f"list of {len(value)} items exceeds the limit of {MAX_LIST_ITEMS}")
+            stack.extend((item, f"{path}[{i}]", depth + 1) for i, item in enumerate(value))
+        elif isinstance(value, str) and len(value) > MAX_STRING_LENGTH:
+            raise fail(path, f"string of {len(value)} characters exceeds the limit of {MAX_STRING_LENGTH}")
+
+
+def magnitude_problem(x: float) -> str:
+    """Why the number x is not acceptable ('' when it is): NaN, or finite beyond
+    ±MAX_MAGNITUDE. Infinities pass (fields that must be finite say so themselves).
+    Integers of any size are compared exactly (no conversion that could overflow)."""
+    if isinstance(x, int):
+        if abs(x) > MAX_MAGNITUDE:
+            return f"magnitude about 1e{int(abs(x).bit_length() * 0.30103)} exceeds the limit of {MAX_MAGNITUDE:g}"
+        return ""
+    if math.isnan(x):
+        return "is NaN"
+    if math.isfinite(x) and abs(x) > MAX_MAGNITUDE:
+        return f"magnitude {x:.3g} exceeds the limit of {MAX_MAGNITUDE:g}"
+    return ""

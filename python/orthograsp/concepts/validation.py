@@ -1,0 +1,109 @@
+"""Load-time validation of a resolved concept, the same for both model kinds.
+
+:meth:`Concept.validate` runs :func:`validate_resolved` for every model kind when a
+concept is loaded or given overrides, so a concept that one model kind would reject
+is rejected at load, before any solving, whichever kind is asked for. It checks
+
+* the references the section readers cannot check on their own: ``static.fixed``
+  coordinates, the joint types the metrics need, the free object body, and that
+  ``[start].joints`` with the object's x, y, phi are as many as the mechanism's degrees
+  of freedom (they are the independent coordinates of the equilibrium check);
+* the kernel's own rules (unique element names per kind, ...), by building the kernel
+  model; its message is mapped to the concept's field paths of the named element.
+
+Geometry (whether the loops close at the start) is checked by the builder, which
+assembles the start.
+"""
+from __future__ import annotations
+
+import re
+from typing import List
+
+from .schema import ConceptError, Resolved
+
+__all__ = ["validate_resolved", "COORDINATES"]
+
+COORDINATES = ("x", "y", "phi")  # a body's planar coordinates, as in "object.phi"
+
+
+def validate_resolved(rc: Resolved) -> None:
+    """Raise ConceptError (file, field path, reason) if rc cannot be built or solved."""
+    _check_fixed(rc)
+    _check_metrics(rc)
+    model = _kernel_model(rc)
+    _check_degrees_of_freedom(rc, model)
+
+
+def _error(rc: Resolved, path: str, reason: str) -> ConceptError:
+    return ConceptError(rc.source, path, reason)
+
+
+def _check_fixed(rc: Resolved) -> None:
+    for i, ref in enumerate(rc.static.fixed):
+        path = f"static.fixed[{i}]"
+        body, dot, comp = ref.partition(".")
+        if not dot or comp not in COORDINATES:
+            raise _error(rc, path, f"'{ref}' is not 'body.x', 'body.y' or 'body.phi'")
+        if body not in rc.bodies or body == "ground":
+            raise _error(rc, path, f"unknown moving body '{body}'")
+
+
+def _joints_of(rc: Resolved, body: str) -> List[str]:
+    return [j.name for j in rc.joints.values() if body in (j.a.split("/")[0], j.b.split("/")[0])]
+
+
+def _check_metrics(rc: Resolved) -> None:
+    m = rc.metrics
+    for key, want in (("mcp_joint", "revolute"), ("pip_joint", "revolute"), ("cylinder_joint", "prismatic")):
+        name = getattr(m, key, None)
+        if name and name in rc.joints and rc.joints[name].type != want:
+            raise _error(rc, f"metrics.{key}", f"joint '{name}' is {rc.joints[name].type}, not {want}")
+    joined = _joints_of(rc, m.object)
+    if joined:
+        raise _error(rc, "metrics.object", f"the object '{m.object}' must be a free body, but joint "
+                                           f"'{joined[0]}' connects it")
+    for name in rc.start.joints:
+        if rc.joints[name].type != "revolute":
+            raise _error(rc, f"start.joints.{name}", f"joint '{name}' is prismatic: the prescribed start joints "
+                                                      "are the equilibrium check's independent coordinates, "
+                                                      "which must be revolute")
+
+
+# the kernel's element kinds (as its messages name them) -> the concept's sections
+_KERNEL_KINDS = {"body": ("bodies",), "joint": ("joints",), "force element": ("springs", "actuators", "holds"),
+                 "shape": ("shapes",), "contact pair": ("contacts",), "inequality": ("inequalities",)}
+
+
+def _element_paths(rc: Resolved, message: str) -> List[str]:
+    """Field paths of the elements a kernel message names ("force element 'cylinder': ...")."""
+    paths = []
+    from .builder import SPRING_PREFIX
+
+    for kind, name in re.findall(r"(body|joint|force element|shape|contact pair|inequality) '([^']+)'", message):
+        for section in _KERNEL_KINDS[kind]:
+            table = getattr(rc, section)
+            key = name[len(SPRING_PREFIX):] if section == "springs" and name.startswith(SPRING_PREFIX) else name
+            if key in table and (section != "springs" or key != name):
+                paths.append(f"{section}.{key}")
+    return list(dict.fromkeys(paths))
+
+
+def _kernel_model(rc: Resolved):
+    from .builder import build_model
+
+    try:
+        return build_model(rc)
+    except ConceptError as exc:
+        raise _error(rc, ", ".join(_element_paths(rc, exc.reason)), f"{exc.reason} ({rc.kind} model)") from None
+
+
+def _check_degrees_of_freedom(rc: Resolved, model) -> None:
+    dof = model.num_coordinates - model.num_constraints
+    given = len(rc.start.joints) + len(COORDINATES)  # the start joints and the free object's x, y, phi
+    if given != dof:
+        prefix = "dynamic.start.joints and " if rc.kind == "dynamic" else ""
+        raise _error(rc, "start.joints",
+                     f"{prefix}start.joints prescribe {len(rc.start.joints)} joint(s) "
+                     f"({', '.join(rc.start.joints) or 'none'}); with the object's x, y, phi that is {given} "
+                     f"coordinates, but the {rc.kind} model has {dof} degrees of freedom: prescribe "
+                     f"{'one more joint' if given + 1 == dof else f'{dof - given} more joints' if given < dof else f'{given - dof} fewer'}")
