@@ -76,6 +76,7 @@ def _cmd_study(args) -> int:
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
     models = [m.strip() for m in args.models.split(",") if m.strip()]
+    _check_out(args.out, directory=True)
     concept = load_concept(args.concept)
     try:
         result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress)
@@ -101,6 +102,8 @@ def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
     from .solve import compare_with_static, solve_dynamic, solve_static
 
+    if args.out:
+        _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
     res = solve_static(built) if args.model == "static" else solve_dynamic(built)
@@ -135,6 +138,16 @@ def _cmd_solve(args) -> int:
     return 0
 
 
+def _check_out(path: str, directory: bool = False) -> None:
+    """--out checked before anything is solved (format, directory, permissions)."""
+    from .output_paths import OutputPathError, check_figure_path, check_output_directory
+
+    try:
+        check_output_directory(path) if directory else check_figure_path(path)
+    except OutputPathError as exc:
+        raise CliError(str(exc)) from None
+
+
 def _json_default(x):
     try:
         import numpy as np
@@ -151,6 +164,7 @@ def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
 
+    _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
     save_configuration(built, built.q0, args.out, title=f"{concept.name}: start ({args.model} model)")
