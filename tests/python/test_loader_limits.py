@@ -1,0 +1,336 @@
+"""Regression tests of issue 11's loader and CLI findings: each input that used to crash,
+hang, exhaust memory or fail late now gives a clean ConceptError (or CLI message) that
+names the file and the field, at load, before any solving. Limits: docs/limits.md."""
+import subprocess
+import sys
+from importlib import resources
+
+import pytest
+
+from guards import no_hang
+from orthograsp import cli
+from orthograsp.concepts import ConceptError, build, exemplary, limits, load_concept
+from orthograsp.concepts.expressions import ExpressionError, evaluate
+
+GUARD_S = 60  # generous: a hang fails, a slow loaded machine does not
+
+
+def shipped_text():
+    return resources.files("orthograsp.concepts").joinpath("exemplary.toml").read_text()
+
+
+def variant(tmp_path, old, new, name="variant.toml"):
+    text = shipped_text()
+    assert old in text, old
+    p = tmp_path / name
+    p.write_text(text.replace(old, new, 1))
+    return p
+
+
+def load_error(source, *needles, overrides=None):
+    """The ConceptError of loading source; every needle must be in its message."""
+    with no_hang(GUARD_S, f"loading {str(source)[:60]}"):
+        with pytest.raises(ConceptError) as info:
+            load_concept(source, overrides)
+    msg = str(info.value)
+    for needle in needles:
+        assert needle in msg, (needle, msg)
+    return info.value
+
+
+# ---- resource limits ----------------------------------------------------------------------
+def test_dev_zero_is_not_read():
+    err = load_error("/dev/zero", "/dev/zero", "not a regular file")
+    assert err.source == "/dev/zero"
+
+
+def test_cli_solve_dev_zero_fails_at_once():
+    proc = subprocess.run([sys.executable, "-m", "orthograsp", "solve", "/dev/zero", "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 1 and proc.stdout == ""
+    assert "/dev/zero: not a regular file" in proc.stderr
+
+
+def test_fifo_is_not_read(tmp_path):
+    import os
+    fifo = tmp_path / "concept.toml"
+    os.mkfifo(fifo)  # opening it for reading would block forever
+    load_error(fifo, str(fifo), "not a regular file")
+
+
+def test_directory_is_not_read(tmp_path):
+    d = tmp_path / "dir.toml"
+    d.mkdir()
+    load_error(d, "not a regular file")
+
+
+def test_52_mb_outline_is_refused_by_the_size_cap(tmp_path):
+    points = ", ".join(f"[{i % 97}.125, {i % 89}.5]" for i in range(3_500_000))  # ~52 MB
+    p = variant(tmp_path, "outline = [[0, 2], [36, 2], [36, -2], [0, -2]]", f"outline = [{points}]")
+    assert p.stat().st_size > 50e6
+    load_error(p, str(p), f"exceeds the limit of {limits.MAX_FILE_BYTES} bytes")
+
+
+def test_sparse_huge_file_is_refused_without_reading(tmp_path):
+    p = tmp_path / "huge.toml"
+    with open(p, "wb") as f:
+        f.truncate(20 * limits.MAX_FILE_BYTES)
+    load_error(p, "exceeds the limit")
+
+
+def test_long_outline_within_the_size_cap(tmp_path):
+    n = limits.MAX_LIST_ITEMS + 1
+    points = ", ".join("[1, 2]" for _ in range(n))
+    p = variant(tmp_path, "outline = [[0, 2], [36, 2], [36, -2], [0, -2]]", f"outline = [{points}]")
+    load_error(p, "bodies.barrel.outline", f"list of {n} items exceeds the limit of {limits.MAX_LIST_ITEMS}")
+
+
+def test_toml_text_too_long():
+    load_error("x = 1\n" + "#" * (limits.MAX_FILE_BYTES + 1), "exceeds the limit")
+
+
+@pytest.mark.parametrize("opening, closing", [("[", "]"), ("{a = ", "}")])
+def test_nesting_1e5_deep_is_a_clean_error(tmp_path, opening, closing):
+    depth = 100_000
+    p = variant(tmp_path, 'name = "exemplary"', f'name = "exemplary"\ndeep = {opening * depth}1{closing * depth}')
+    load_error(p, str(p), "nested too deeply")
+
+
+def test_nesting_beyond_the_structure_limit(tmp_path):
+    depth = limits.MAX_NESTING + 2
+    p = variant(tmp_path, 'name = "exemplary"', f'name = "exemplary"\ndeep = {"[" * depth}1{"]" * depth}')
+    load_error(p, "concept.deep", f"nested deeper than {limits.MAX_NESTING} levels")
+
+
+def test_long_string(tmp_path):
+    p = variant(tmp_path, 'name = "exemplary"', f'name = "{"x" * (limits.MAX_STRING_LENGTH + 1)}"')
+    err = load_error(p, "concept.name", "characters exceeds the limit")
+    assert len(str(err)) < 1000  # the message does not repeat the input
+
+
+def test_nested_power_fails_in_a_field(tmp_path):
+    p = variant(tmp_path, "[bodies.PP]\nmass = 6", '[bodies.PP]\nmass = "((((10**64)**64)**64)**64)**64"')
+    load_error(p, str(p), "bodies.PP.mass", "power too large")
+
+
+def test_nested_power_evaluator():
+    with no_hang(GUARD_S, "the nested power"):
+        with pytest.raises(ExpressionError, match="power too large"):
+            evaluate("((((10**64)**64)**64)**64)**64", {})
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("1e99 * 1e99", "exceeds the limit"), ("10 ** 101", "power too large"), ("0.5 ** -400", "power too large"),
+    ("(-8) ** 0.5", "not a real number"), ("abs((-8) ** 0.5)", "not a real number"),
+    ("inf - inf", "NaN"), ("1e400", "literal beyond"), ("exp(1000)", "range"),
+    ("-" * 499 + "1", "nested too deeply"), ("(" * 240 + "1" + ")" * 240, "nested"),
+])
+def test_evaluator_magnitude_and_nesting(text, needle):
+    with pytest.raises(ExpressionError, match=needle.replace("(", r"\(").replace("*", r"\*")):
+        evaluate(text, {})
+
+
+def test_evaluator_limits_pass_reasonable_values():
+    assert evaluate("10 ** 100", {}) == 1e100
+    assert evaluate("2 ** -300", {}) == 2.0**-300
+    assert evaluate("-inf", {}) == float("-inf")
+
+
+def test_evaluator_operation_budget(monkeypatch):
+    from orthograsp.concepts import expressions
+    text = " + ".join(["1"] * 50)  # 99 operations
+    assert evaluate(text, {}) == 50
+    monkeypatch.setattr(expressions, "MAX_EXPRESSION_OPERATIONS", 98)
+    with pytest.raises(ExpressionError, match="more than 98 operations"):
+        evaluate(text, {})
+
+
+def test_multistart_grid_of_1e8_starts(tmp_path):
+    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [0, 9999, 1]")
+    text = p.read_text().replace("y = [-15, -150, -15]", "y = [0, -9999, -1]", 1)
+    p.write_text(text)
+    load_error(p, "static.multistart", "10000 x 10000 = 100000000 points", f"limit of {limits.MAX_GRID_POINTS}")
+
+
+def test_multistart_axis_overflowing_count(tmp_path):
+    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [-1e99, 1e99, 1e-99]")
+    load_error(p, "static.multistart.x", "grid values")
+
+
+def test_too_many_starts_after_keep(tmp_path):
+    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [0, 99, 1]")
+    text = p.read_text().replace("y = [-15, -150, -15]", "y = [-1, -99, -1]", 1)
+    p.write_text(text.replace('keep = ["y < -20 - r_obj_mm / 2", "hypot(x, y) <= 114", "x >= -52"]', "keep = []"))
+    load_error(p, "static.multistart", f"9900 starts exceed the limit of {limits.MAX_STARTS}")
+
+
+# ---- overflow -------------------------------------------------------------------------------
+def test_set_1e308_names_the_parameter():
+    load_error("exemplary", "exemplary.toml", "parameters.L_T_mm", "exceeds the limit", overrides={"L_T_mm": 1e308})
+
+
+def test_cli_set_1e308():
+    assert cli.main(["solve", "exemplary", "--set", "L_T_mm=1e308"]) == 1
+
+
+def test_bore_1e308_names_the_field(tmp_path):
+    p = variant(tmp_path, 'bore = "D_c_mm"', "bore = 1e308")
+    load_error(p, "actuators.cylinder.bore", "exceeds the limit")
+
+
+def test_bore_at_the_limit_gives_a_finite_area(tmp_path):
+    # 1e100 mm passes the number limit; its square for the area stays finite (1e194 m^2)
+    p = variant(tmp_path, 'bore = "D_c_mm"', "bore = 1e100")
+    area = load_concept(p).resolve("static").actuators["cylinder"].area
+    assert area == pytest.approx(3.14159e194 / 4, rel=1e-5)
+
+
+def test_inertia_from_huge_length_stays_finite(tmp_path):
+    p = variant(tmp_path, "[bodies.barrel]                    # origin at H, x towards P1\nmass = 4\nlength = 36",
+                "[bodies.barrel]\nmass = 1e100\nlength = 1e100")
+    rc = load_concept(p).resolve("dynamic")
+    assert 0 < rc.bodies["barrel"].inertia < float("inf")
+
+
+def test_contact_stiffness_unit_overflow(tmp_path):
+    p = variant(tmp_path, 'contact_stiffness = "N/m^n"', 'contact_stiffness = "N/mm^n"')
+    p.write_text(p.read_text().replace('exponent = "contact_exponent"', "exponent = 1e5", 1))
+    load_error(p, "contact_law.stiffness", "overflows")
+
+
+# ---- integer and boolean fields -------------------------------------------------------------
+def test_max_retries_3e9(tmp_path):
+    p = variant(tmp_path, "max_retries = 4", "max_retries = 3e9")
+    load_error(p, str(p), "dynamic.max_retries", f"[0, {limits.MAX_RETRIES}]")
+
+
+@pytest.mark.parametrize("value, needle", [("2.5", "expected an integer"), ("true", "expected an integer"),
+                                           ('"4"', "expected an integer"), ("-1", "[0, "), ("nan", "integer")])
+def test_max_retries_not_an_integer(tmp_path, value, needle):
+    p = variant(tmp_path, "max_retries = 4", f"max_retries = {value}")
+    load_error(p, "dynamic.max_retries", needle)
+
+
+@pytest.mark.parametrize("value", ["true", "1.0", '"1"', "2"])
+def test_schema_version_must_be_the_integer_1(tmp_path, value):
+    p = variant(tmp_path, "schema_version = 1", f"schema_version = {value}")
+    load_error(p, "concept.schema_version", "unsupported version")
+
+
+# ---- references and validation in one place ------------------------------------------------
+@pytest.mark.parametrize("ref, needle", [("object.z", "is not 'body.x'"), ("object", "is not 'body.x'"),
+                                         ("ground.x", "unknown moving body 'ground'"),
+                                         ("nobody.phi", "unknown moving body 'nobody'")])
+def test_static_fixed_reference(tmp_path, ref, needle):
+    p = variant(tmp_path, 'fixed = ["object.phi"]', f'fixed = ["{ref}"]')
+    load_error(p, str(p), "static.fixed[0]", needle)
+
+
+def test_missing_start_joint_fails_at_load(tmp_path):
+    p = variant(tmp_path, "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
+                "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0 }")
+    load_error(p, str(p), "start.joints", "4 joint(s)", "8 degrees of freedom", "one more joint")
+
+
+def test_extra_start_joint_fails_at_load(tmp_path):
+    p = variant(tmp_path, "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
+                "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50, C = 0 }")
+    text = p.read_text().replace("guess = { C = 0, ", "guess = { ", 1)
+    p.write_text(text)
+    load_error(p, "start.joints", "9 coordinates", "8 degrees of freedom")
+
+
+def test_dynamic_start_joint_that_adds_a_coordinate(tmp_path):
+    p = variant(tmp_path, "[dynamic.start]                            # placement protocol: thumb held open, "
+                          "object held\njoints = { tmcp = -20 }",
+                "[dynamic.start]\njoints = { tmcp = -20, C = 0 }")
+    text = p.read_text().replace("guess = { C = 0, ", "guess = { ", 1)
+    p.write_text(text)
+    load_error(p, "start.joints", "dynamic model")
+
+
+@pytest.mark.parametrize("kind", ["static", "dynamic"])
+def test_hold_named_like_the_actuator_is_rejected_at_load(tmp_path, kind):
+    """The kernel's unique force-element names: a load error for either model kind."""
+    p = variant(tmp_path, "[holds.thumb_open]", "[holds.cylinder]")
+    err = load_error(p, str(p), "holds.cylinder", "actuators.cylinder", "name used twice")
+    assert "dynamic model" in str(err)
+    with pytest.raises(ConceptError):  # there is no way to get a model of either kind
+        build(load_concept(p), kind)
+
+
+def test_metrics_mcp_joint_must_be_revolute(tmp_path):
+    p = variant(tmp_path, 'mcp_joint = "mcp"', 'mcp_joint = "cylinder"')
+    load_error(p, "metrics.mcp_joint", "prismatic, not revolute")
+
+
+def test_metrics_cylinder_joint_must_be_prismatic(tmp_path):
+    p = variant(tmp_path, 'cylinder_joint = "cylinder"', 'cylinder_joint = "C"')
+    load_error(p, "metrics.cylinder_joint", "revolute, not prismatic")
+
+
+def test_metrics_object_must_be_free(tmp_path):
+    p = variant(tmp_path, 'object = "object"\nmcp_joint', 'object = "B"\nmcp_joint')
+    load_error(p, "metrics.object", "must be a free body")
+
+
+def test_start_joint_must_be_revolute(tmp_path):
+    p = variant(tmp_path, "guess = { C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, cylinder = 80 }",
+                "guess = { C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, tip = 50 }")
+    p.write_text(p.read_text().replace("joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
+                                       "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, cylinder = 80 }", 1))
+    load_error(p, "start.joints.cylinder", "must be revolute")
+
+
+def test_overrides_are_validated_for_both_kinds():
+    c = exemplary()
+    with pytest.raises(ConceptError, match="parameters.L_T_mm"):
+        c.with_overrides(L_T_mm=1e200)
+
+
+# ---- CLI: output checked before any solving ------------------------------------------------
+@pytest.fixture
+def no_solving(monkeypatch):
+    """Any solve or build is a test failure: the CLI must refuse first."""
+    import orthograsp.concepts as concepts
+    import orthograsp.solve as solve
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("the CLI solved before checking --out")
+
+    for module, name in ((solve, "solve_static"), (solve, "solve_dynamic"), (concepts, "build")):
+        monkeypatch.setattr(module, name, forbidden)
+
+
+@pytest.mark.parametrize("out, needle", [("x.txt", "unsupported figure format ('.txt')"),
+                                         ("noext", "unsupported figure format (no extension)"),
+                                         ("/proc/x.png", "cannot write there"),
+                                         ("/no/such/dir/x.png", "does not exist")])
+@pytest.mark.parametrize("command", ["solve", "show"])
+def test_cli_out_checked_before_solving(tmp_path, monkeypatch, capsys, no_solving, command, out, needle):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main([command, "exemplary", "--out", out]) == 1
+    err = capsys.readouterr().err
+    assert needle in err and "--out" in err and err.count("\n") == 1
+    assert not (tmp_path / out).exists() if not out.startswith("/") else True
+
+
+def test_cli_out_directory_as_file(tmp_path, capsys, no_solving):
+    d = tmp_path / "fig.png"
+    d.mkdir()
+    assert cli.main(["solve", "exemplary", "--out", str(d)]) == 1
+    assert "not a regular file" in capsys.readouterr().err
+
+
+def test_cli_study_out_unwritable(capsys, no_solving, monkeypatch):
+    import orthograsp.study as study
+    monkeypatch.setattr(study, "run_study", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran")))
+    assert cli.main(["study", "--out", "/proc/study_out"]) == 1
+    assert "--out /proc/study_out: cannot write" in capsys.readouterr().err
+
+
+def test_cli_out_check_leaves_nothing_behind(tmp_path):
+    from orthograsp.output_paths import check_figure_path
+    target = tmp_path / "fig.svg"
+    check_figure_path(target)
+    assert not target.exists()
