@@ -46,6 +46,8 @@ def read_limited(path: Path, fail: Raise) -> str:
         info = os.stat(path)
     except OSError as exc:
         raise fail("", f"cannot read the file: {exc.strerror}") from None
+    except ValueError:  # e.g. a NUL character in the path
+        raise fail("", "cannot read the file: not a valid path") from None
     if not stat.S_ISREG(info.st_mode):
         raise fail("", "not a regular file (devices, pipes and directories are not read)")
     if info.st_size > MAX_FILE_BYTES:

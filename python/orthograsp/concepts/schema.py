@@ -20,7 +20,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 from . import limits
 from .expressions import ExpressionError, check_identifier, evaluate
 
-__all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
+__all__ = ["ConceptError", "Concept", "Resolved", "load_concept", "concept_from_data", "shipped_concepts", "UNITS",
+           "MODEL_KINDS"]
 
 MODEL_KINDS = ("static", "dynamic")
 
@@ -29,7 +30,8 @@ class ConceptError(ValueError):
     """A concept file (or an override) is invalid. The message names file, field and reason."""
 
     def __init__(self, source: str, path: str, reason: str):
-        reason = reason if len(reason) <= 600 else reason[:600] + " ..."
+        reason = reason if len(reason) <= 600 else reason[:600] + " ..."  # readable whatever the input
+        source = source if len(source) <= 300 else source[:300] + " ..."
         self.source, self.path, self.reason = source, path, reason
         where = f"{source}: {path}: " if path else f"{source}: "
         super().__init__(where + reason)
@@ -503,8 +505,15 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
 
     Raises :class:`ConceptError` for anything invalid (file, field path and reason)."""
     text, where = _read_source(source)
+    data = limits.parse_toml(text, _Reader(where, {}, {}).error)
+    return concept_from_data(data, where, overrides)
+
+
+def concept_from_data(data: Any, where: str = "<data>", overrides: Optional[Mapping[str, Any]] = None) -> Concept:
+    """A concept from parsed TOML data (a dict as tomllib returns it), checked as
+    :func:`load_concept` checks a file; ``where`` names the source in errors."""
     r = _Reader(where, {}, {})
-    data = limits.parse_toml(text, r.error)
+    r.table(data, "")
     limits.check_structure(data, r.error)
     for key in data:
         if key not in _TOP_LEVEL:
@@ -542,19 +551,19 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
 
 
 def _read_source(source: Any) -> Tuple[str, str]:
+    if isinstance(source, str) and "\n" in source:  # TOML text (it may well contain '/' and '.toml')
+        return source, "<string>"
     if isinstance(source, Path) or (isinstance(source, str) and (source.endswith(".toml") or "/" in source)):
         path = Path(source)
         return limits.read_limited(path, lambda p, why: ConceptError(str(path), p, why)), str(path)
-    if isinstance(source, str) and "\n" not in source:
+    if isinstance(source, str):
         names = shipped_concepts()
         if source in names:
             text = resources.files(__package__).joinpath(source + ".toml").read_text(encoding="utf-8")
             return text, f"{source}.toml (shipped)"
-        if Path(source).exists():
+        if "\0" not in source and Path(source).exists():
             return limits.read_limited(Path(source), lambda p, why: ConceptError(source, p, why)), source
-        raise ConceptError(source, "", f"no such file, and not a shipped concept ({', '.join(names)})")
-    if isinstance(source, str):
-        return source, "<string>"
+        raise ConceptError(source[:200], "", f"no such file, and not a shipped concept ({', '.join(names)})")
     raise ConceptError(str(source), "", "expected a path, a shipped concept name or TOML text")
 
 
