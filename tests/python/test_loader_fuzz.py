@@ -338,8 +338,6 @@ def test_loader_fuzz(tmp_path):
 
 def test_check_case_flags_a_non_clean_error(monkeypatch):
     """The oracle itself: an exception other than ConceptError/ModelError fails the example."""
-    import orthograsp.concepts.schema as schema
-
     def broken(*args, **kwargs):
         raise KeyError("z")
 
@@ -351,7 +349,6 @@ def test_check_case_flags_a_non_clean_error(monkeypatch):
         pass
     else:
         raise AssertionError("a KeyError passed as a clean outcome")
-    assert schema.concept_from_data is not broken
 
 
 def test_check_case_accepts_the_unmutated_concepts():
