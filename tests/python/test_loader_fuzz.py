@@ -4,7 +4,8 @@ Each example takes a shipped concept and applies one to three structural mutatio
 delete, duplicate, retype or rename keys and tables, swap references (a string value
 replaced by another string of the file), extreme numbers (±1e308, denormals, ±inf,
 NaN, huge integers), long strings, deep nesting, mangled expressions, or line edits of
-the TOML text. It then loads the concept and builds both model kinds (no solving).
+the TOML text, sometimes with parameter overrides (as `--set` gives them). It then loads
+the concept and builds both model kinds (no solving).
 
 Every example must end in one of two ways, within a time limit:
 * loaded and built, or
@@ -234,7 +235,15 @@ def mutated_data(draw):
         what, same = mutation(draw, data, path)
         log.append(what)
         keeps = keeps and same
-    return {"concept": name, "data": data, "mutations": log, "keeps_meaning": keeps}
+    overrides = {}
+    if draw(st.integers(0, 4)) == 0:  # parameter overrides, as --set or a study gives them
+        names = sorted(PARSED[name].get("parameters", {})) + ["no_such_parameter"]
+        overrides = draw(st.dictionaries(st.sampled_from(names), st.one_of(st.sampled_from(EXTREMES), st.floats(),
+                                                                          st.text(max_size=10), st.booleans()),
+                                         max_size=3))
+        log.append(f"overrides {overrides!r:.120}")
+        keeps = keeps and not overrides
+    return {"concept": name, "data": data, "overrides": overrides, "mutations": log, "keeps_meaning": keeps}
 
 
 @st.composite
@@ -275,7 +284,7 @@ def check_case(case, counts) -> None:
             if "text" in case:
                 concept = load_concept(case["text"])
             else:
-                concept = concept_from_data(case["data"], where(case["concept"]))
+                concept = concept_from_data(case["data"], where(case["concept"]), case.get("overrides"))
         except CLEAN as exc:
             assert not case["keeps_meaning"], f"a mutation that keeps the meaning was rejected: {exc}"
             assert str(exc), "an error without a message"
