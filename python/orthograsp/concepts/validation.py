@@ -52,15 +52,21 @@ def _joints_of(rc: Resolved, body: str) -> List[str]:
     return [j.name for j in rc.joints.values() if body in (j.a.split("/")[0], j.b.split("/")[0])]
 
 
+def _roles(rc: Resolved):
+    """(section, table): the names the engine gives meaning to ([metrics]; [roles] in later schemas)."""
+    return ("roles", rc.roles) if hasattr(rc, "roles") else ("metrics", rc.metrics)
+
+
 def _check_metrics(rc: Resolved) -> None:
-    m = rc.metrics
-    for key, want in (("mcp_joint", "revolute"), ("pip_joint", "revolute"), ("cylinder_joint", "prismatic")):
+    section, m = _roles(rc)
+    for key, want in (("mcp_joint", "revolute"), ("pip_joint", "revolute"), ("cylinder_joint", "prismatic"),
+                      ("stroke_joint", "prismatic")):
         name = getattr(m, key, None)
         if name and name in rc.joints and rc.joints[name].type != want:
-            raise _error(rc, f"metrics.{key}", f"joint '{name}' is {rc.joints[name].type}, not {want}")
+            raise _error(rc, f"{section}.{key}", f"joint '{name}' is {rc.joints[name].type}, not {want}")
     joined = _joints_of(rc, m.object)
     if joined:
-        raise _error(rc, "metrics.object", f"the object '{m.object}' must be a free body, but joint "
+        raise _error(rc, f"{section}.object", f"the object '{m.object}' must be a free body, but joint "
                                            f"'{joined[0]}' connects it")
     for name in rc.start.joints:
         if rc.joints[name].type != "revolute":
