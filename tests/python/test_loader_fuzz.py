@@ -81,7 +81,7 @@ def strings_in(data):
 
 
 EXTREMES = [0, -0.0, 1e308, -1e308, 1.7976931348623157e308, 1e-308, 5e-324, -5e-324, math.inf, -math.inf,
-            math.nan, 1e100, 1e101, -1e101, 2**63, -(2**63), 2**64 - 1, -1, 1e16, 3e9, 0.5]
+            math.nan, 1e100, 1e101, -1e101, 2**63, -(2**63), 2**64 - 1, 10**400, -(10**4000), -1, 1e16, 3e9, 0.5]
 toml_scalars = st.one_of(
     st.integers(min_value=-(2**63), max_value=2**63 - 1), st.floats(allow_nan=True, allow_infinity=True),
     st.booleans(), st.text(max_size=30), st.sampled_from(EXTREMES),
@@ -246,6 +246,11 @@ def mutated_data(draw):
     return {"concept": name, "data": data, "overrides": overrides, "mutations": log, "keeps_meaning": keeps}
 
 
+HOSTILE_LINES = ["x = 1" + "0" * 5000, "x = " + "[" * 5000 + "1" + "]" * 5000, "x = " + "{a = " * 3000 + "1" + "}" * 3000,
+                 'x = "' + "y" * 20000 + '"', "x = nan", "x = -inf", "x = 1979-05-27T07:32:00Z", "[x]", "[[x]]",
+                 "mass = 1e308", 'mass = "((((10**64)**64)**64)**64)**64"', "\x00", "x = 0x7fffffffffffffff"]
+
+
 @st.composite
 def mutated_text(draw):
     name = draw(st.sampled_from(sorted(SHIPPED)))
@@ -262,7 +267,7 @@ def mutated_text(draw):
             j = draw(st.integers(0, len(lines) - 1))
             lines[i], lines[j] = lines[j], lines[i]
         elif op == "insert":
-            lines.insert(i, draw(st.text(max_size=40)) + "\n")
+            lines.insert(i, draw(st.one_of(st.text(max_size=40), st.sampled_from(HOSTILE_LINES))) + "\n")
         else:
             lines = lines[:i]
         log.append(f"{op} line {i}")

@@ -198,6 +198,19 @@ def test_contact_stiffness_unit_overflow(tmp_path):
     load_error(p, "contact_law.stiffness", "overflows")
 
 
+@pytest.mark.parametrize("digits", [101, 400, 4000])
+def test_huge_integer_literal(tmp_path, digits):
+    p = variant(tmp_path, "L_T_mm = 50.0", f"L_T_mm = 1{'0' * digits}")
+    load_error(p, "parameters.L_T_mm", "exceeds the limit")
+    p = variant(tmp_path, "schema_version = 1", f"schema_version = 1{'0' * digits}", "v2.toml")
+    load_error(p, "concept.schema_version", "exceeds the limit")
+
+
+def test_integer_literal_beyond_python_conversion_limit(tmp_path):
+    p = variant(tmp_path, "L_T_mm = 50.0", f"L_T_mm = 1{'0' * 5000}")  # tomllib: a ValueError, not a decode error
+    load_error(p, str(p), "malformed TOML", "4300 digits")
+
+
 # ---- integer and boolean fields -------------------------------------------------------------
 def test_max_retries_3e9(tmp_path):
     p = variant(tmp_path, "max_retries = 4", "max_retries = 3e9")
@@ -205,7 +218,7 @@ def test_max_retries_3e9(tmp_path):
 
 
 @pytest.mark.parametrize("value, needle", [("2.5", "expected an integer"), ("true", "expected an integer"),
-                                           ('"4"', "expected an integer"), ("-1", "[0, "), ("nan", "integer")])
+                                           ('"4"', "expected an integer"), ("-1", "[0, "), ("nan", "NaN")])
 def test_max_retries_not_an_integer(tmp_path, value, needle):
     p = variant(tmp_path, "max_retries = 4", f"max_retries = {value}")
     load_error(p, "dynamic.max_retries", needle)

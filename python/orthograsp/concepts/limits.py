@@ -79,10 +79,12 @@ def parse_toml(text: str, fail: Raise) -> dict:
         raise fail("", f"malformed TOML: {exc}") from None
     except RecursionError:
         raise fail("", f"nested too deeply (the limit is {MAX_NESTING} levels)") from None
+    except ValueError as exc:  # not a TOMLDecodeError: an integer literal of more than 4300 digits
+        raise fail("", f"malformed TOML: {exc}") from None
 
 
 def check_structure(data: Any, fail: Raise) -> None:
-    """Depth, table sizes, list lengths and string lengths of parsed TOML data."""
+    """Depth, table sizes, list lengths, string lengths and integer sizes of parsed TOML data."""
     stack = [(data, "", 0)]
     while stack:
         value, path, depth = stack.pop()
@@ -101,6 +103,8 @@ def check_structure(data: Any, fail: Raise) -> None:
             stack.extend((item, f"{path}[{i}]", depth + 1) for i, item in enumerate(value))
         elif isinstance(value, str) and len(value) > MAX_STRING_LENGTH:
             raise fail(path, f"string of {len(value)} characters exceeds the limit of {MAX_STRING_LENGTH}")
+        elif isinstance(value, int) and not isinstance(value, bool) and magnitude_problem(value):
+            raise fail(path, magnitude_problem(value))  # TOML integers have no size limit in tomllib
 
 
 def magnitude_problem(x: float) -> str:

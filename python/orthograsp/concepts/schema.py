@@ -278,6 +278,8 @@ class _Reader:
         if isinstance(value, bool):
             raise self.error(path, "expected a number or an expression string, got a boolean")
         if isinstance(value, (int, float)):
+            if limits.magnitude_problem(value):  # before float(): a huge integer would overflow it
+                raise self.error(path, limits.magnitude_problem(value))
             x = float(value)
         elif isinstance(value, str):
             try:
@@ -326,6 +328,8 @@ class _Reader:
         value = table.get(key, default)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.error(p, f"expected an integer, got {type(value).__name__}")
+        if limits.magnitude_problem(value):
+            raise self.error(p, limits.magnitude_problem(value))
         if not (math.isfinite(value) and value == math.floor(value)):
             raise self.error(p, f"expected an integer, got {value}")
         if not lo <= value <= hi:
@@ -492,6 +496,8 @@ def _check_override(source: str, key: str, value: Any, known: Mapping[str, float
             raise ConceptError(source, f"parameters.{key}", f"'{value}' is not a number") from None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConceptError(source, f"parameters.{key}", f"expected a number, got {type(value).__name__}")
+    if isinstance(value, int) and limits.magnitude_problem(value):  # before float(): it could overflow
+        raise ConceptError(source, f"parameters.{key}", limits.magnitude_problem(value))
     value = float(value)
     if not math.isfinite(value):
         raise ConceptError(source, f"parameters.{key}", f"must be finite, got {value}")
@@ -531,8 +537,11 @@ def concept_from_data(data: Any, where: str = "<data>", overrides: Optional[Mapp
             raise r.error(f"parameters.{key}", "not a valid parameter name (a Python-style identifier)")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise r.error(f"parameters.{key}", "a parameter must be a number (expressions go to [derived])")
-        if not math.isfinite(float(value)) or limits.magnitude_problem(value):
-            raise r.error(f"parameters.{key}", limits.magnitude_problem(value) or f"must be finite, got {value}")
+        if (isinstance(value, int) and limits.magnitude_problem(value)) or not math.isfinite(float(value)):
+            raise r.error(f"parameters.{key}", f"must be finite, got {value}" if isinstance(value, float)
+                          else limits.magnitude_problem(value))
+        if limits.magnitude_problem(value):
+            raise r.error(f"parameters.{key}", limits.magnitude_problem(value))
         parameters[key] = float(value)
     for kind in MODEL_KINDS:
         section = data.get(kind) or {}
@@ -541,8 +550,8 @@ def concept_from_data(data: Any, where: str = "<data>", overrides: Optional[Mapp
         for key, value in kp.items():
             if key not in parameters:
                 raise r.error(f"{kind}.parameters.{key}", f"unknown parameter '{key}' (declare it in [parameters])")
-            if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value))
-                    or limits.magnitude_problem(value)):
+            if (isinstance(value, bool) or not isinstance(value, (int, float)) or limits.magnitude_problem(value)
+                    or not math.isfinite(float(value))):
                 raise r.error(f"{kind}.parameters.{key}",
                               f"expected a finite number within ±{limits.MAX_MAGNITUDE:g}")
     concept = Concept(name, where, data, parameters)
