@@ -123,7 +123,7 @@ def test_nested_power_evaluator():
     ("1e99 * 1e99", "exceeds the limit"), ("10 ** 101", "power too large"), ("0.5 ** -400", "power too large"),
     ("(-8) ** 0.5", "not a real number"), ("abs((-8) ** 0.5)", "not a real number"),
     ("inf - inf", "NaN"), ("1e400", "literal beyond"), ("exp(1000)", "range"),
-    ("-" * 499 + "1", "nested too deeply"), ("(" * 240 + "1" + ")" * 240, "nested"),
+    ("(" * 240 + "1" + ")" * 240, "nested"),
 ])
 def test_evaluator_magnitude_and_nesting(text, needle):
     with pytest.raises(ExpressionError, match=needle.replace("(", r"\(").replace("*", r"\*")):
@@ -131,6 +131,7 @@ def test_evaluator_magnitude_and_nesting(text, needle):
 
 
 def test_evaluator_limits_pass_reasonable_values():
+    assert evaluate("-" * 499 + "1", {}) == -1.0  # as deep as 500 characters allow: no RecursionError
     assert evaluate("10 ** 100", {}) == 1e100
     assert evaluate("2 ** -300", {}) == 2.0**-300
     assert evaluate("-inf", {}) == float("-inf")
@@ -141,7 +142,7 @@ def test_evaluator_operation_budget(monkeypatch):
     text = " + ".join(["1"] * 50)  # 99 operations
     assert evaluate(text, {}) == 50
     monkeypatch.setattr(expressions, "MAX_EXPRESSION_OPERATIONS", 98)
-    with pytest.raises(ExpressionError, match="more than 98 operations"):
+    with pytest.raises(ExpressionError, match=r"more than 98 operations \(99\)"):
         evaluate(text, {})
 
 

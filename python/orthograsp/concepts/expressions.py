@@ -9,7 +9,9 @@ functions in :data:`FUNCTIONS` are allowed. Attribute access, subscripts, lambda
 comprehensions, keyword arguments and every other construct are rejected, so an
 expression can never run arbitrary code.
 
-Evaluation has a budget (:mod:`.limits`): the text's length, the number of operations,
+Each text is parsed and compiled once (to nested closures; allowed constructs are
+checked then). Evaluation has a budget (:mod:`.limits`): the text's length, its number
+of operations (the language has no loops, so evaluating performs at most that many),
 and the magnitude of every intermediate value (a power is checked before it is
 computed, so ``((10**64)**64)**64`` fails at once instead of building a huge integer).
 """
@@ -20,7 +22,7 @@ import functools
 import math
 import operator
 import threading
-from typing import Callable, Dict, Mapping
+from typing import Callable, Dict, Mapping, Tuple
 
 from .limits import MAX_EXPRESSION_LENGTH, MAX_EXPRESSION_OPERATIONS, MAX_MAGNITUDE, magnitude_problem
 
@@ -60,6 +62,7 @@ _COMPARE = {
     ast.Eq: operator.eq, ast.NotEq: operator.ne,
 }
 _LOG10_MAX_MAGNITUDE = math.log10(MAX_MAGNITUDE)
+_REAL = (float, int, bool)
 
 
 def check_identifier(name: str) -> bool:
@@ -104,6 +107,8 @@ def names_in(text: str) -> set:
 
 def _checked(value):
     """An intermediate value within the magnitude budget (bool, int or float only)."""
+    if type(value) in _REAL and -MAX_MAGNITUDE <= value <= MAX_MAGNITUDE:  # the common case, fast
+        return value
     if isinstance(value, bool):
         return value
     if not isinstance(value, (int, float)):
@@ -124,70 +129,96 @@ def _power(base, exponent):
     return operator.pow(base, exponent)
 
 
-def evaluate(text: str, variables: Mapping[str, float]) -> float:
-    """Evaluate ``text`` with ``variables``; returns a float (booleans become 0.0/1.0)."""
-    tree = _parse(text)
-    steps = [0]
+Compiled = Callable[[Mapping[str, float]], object]
 
-    def ev(node: ast.AST):
-        steps[0] += 1
-        if steps[0] > MAX_EXPRESSION_OPERATIONS:
-            raise ExpressionError(f"more than {MAX_EXPRESSION_OPERATIONS} operations")
-        return _checked(step(node))
 
-    def step(node: ast.AST):
-        if isinstance(node, ast.Expression):
-            return ev(node.body)
-        if isinstance(node, ast.Constant):
-            if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-                raise ExpressionError(f"only numbers are allowed as literals, not {node.value!r}")
-            if isinstance(node.value, float) and math.isinf(node.value):
-                raise ExpressionError(f"literal beyond the limit of {MAX_MAGNITUDE:g} (write 'inf' for infinity)")
-            return node.value
-        if isinstance(node, ast.Name):
-            if node.id in variables:
-                return variables[node.id]
-            if node.id in CONSTANTS:
-                return CONSTANTS[node.id]
-            if node.id in FUNCTIONS:
-                raise ExpressionError(f"function '{node.id}' used without a call")
-            raise ExpressionError(f"unknown name '{node.id}'")
-        if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
-            left, right = ev(node.left), ev(node.right)
-            if isinstance(node.op, ast.Pow):
-                return _power(left, right)
-            return _BINARY[type(node.op)](left, right)
-        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.BitXor):
-            raise ExpressionError("'^' is not allowed: write powers as '**'")
-        if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
-            return _UNARY[type(node.op)](ev(node.operand))
-        if isinstance(node, ast.BoolOp):
-            values = [ev(v) for v in node.values]
-            return all(values) if isinstance(node.op, ast.And) else any(values)
-        if isinstance(node, ast.Compare):
-            left = ev(node.left)
-            for op, comparator in zip(node.ops, node.comparators):
-                if type(op) not in _COMPARE:
-                    raise ExpressionError("only < <= > >= == != comparisons are allowed")
-                right = ev(comparator)
-                if not _COMPARE[type(op)](left, right):
+def _compile(node: ast.AST) -> Tuple[Compiled, int]:
+    """The tree as nested closures (variables -> value) and its number of operations.
+    Every construct is checked here, once per text; evaluating only computes and checks
+    magnitudes."""
+    if isinstance(node, ast.Expression):
+        return _compile(node.body)
+    if isinstance(node, ast.Constant):
+        value = node.value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ExpressionError(f"only numbers are allowed as literals, not {value!r}")
+        if isinstance(value, float) and math.isinf(value):
+            raise ExpressionError(f"literal beyond the limit of {MAX_MAGNITUDE:g} (write 'inf' for infinity)")
+        _checked(value)
+        return (lambda env: value), 1
+    if isinstance(node, ast.Name):
+        name = node.id
+        if name in FUNCTIONS:
+            raise ExpressionError(f"function '{name}' used without a call")
+
+        def variable(env):
+            if name in env:
+                return _checked(env[name])
+            if name in CONSTANTS:
+                return CONSTANTS[name]
+            raise ExpressionError(f"unknown name '{name}'")
+        return variable, 1
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.BitXor):
+        raise ExpressionError("'^' is not allowed: write powers as '**'")
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+        (left, nl), (right, nr) = _compile(node.left), _compile(node.right)
+        op = _power if isinstance(node.op, ast.Pow) else _BINARY[type(node.op)]
+        return (lambda env: _checked(op(left(env), right(env)))), nl + nr + 1
+    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+        (operand, n), op = _compile(node.operand), _UNARY[type(node.op)]
+        return (lambda env: _checked(op(operand(env)))), n + 1
+    if isinstance(node, ast.BoolOp):
+        parts = [_compile(v) for v in node.values]
+        fs, n = [f for f, _ in parts], sum(k for _, k in parts) + 1
+        if isinstance(node.op, ast.And):
+            return (lambda env: all([f(env) for f in fs])), n
+        return (lambda env: any([f(env) for f in fs])), n
+    if isinstance(node, ast.Compare):
+        if any(type(op) not in _COMPARE for op in node.ops):
+            raise ExpressionError("only < <= > >= == != comparisons are allowed")
+        parts = [_compile(v) for v in [node.left] + node.comparators]
+        fs, ops = [f for f, _ in parts], [_COMPARE[type(op)] for op in node.ops]
+
+        def compare(env):
+            left = fs[0](env)
+            for op, f in zip(ops, fs[1:]):
+                right = f(env)
+                if not op(left, right):
                     return False
                 left = right
             return True
-        if isinstance(node, ast.IfExp):
-            return ev(node.body) if ev(node.test) else ev(node.orelse)
-        if isinstance(node, ast.Call):
-            if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-                what = node.func.id if isinstance(node.func, ast.Name) else "this callee"
-                raise ExpressionError(f"calling '{what}' is not allowed (allowed: {', '.join(sorted(FUNCTIONS))})")
-            if node.keywords:
-                raise ExpressionError("keyword arguments are not allowed")
-            args = [ev(a) for a in node.args]
-            return FUNCTIONS[node.func.id](*args)
-        raise ExpressionError(f"'{type(node).__name__}' is not allowed in expressions")
+        return compare, sum(k for _, k in parts) + len(ops)
+    if isinstance(node, ast.IfExp):
+        (test, nt), (body, nb), (orelse, no) = _compile(node.test), _compile(node.body), _compile(node.orelse)
+        return (lambda env: body(env) if test(env) else orelse(env)), nt + nb + no + 1
+    if isinstance(node, ast.Call):
+        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+            what = node.func.id if isinstance(node.func, ast.Name) else "this callee"
+            raise ExpressionError(f"calling '{what}' is not allowed (allowed: {', '.join(sorted(FUNCTIONS))})")
+        if node.keywords:
+            raise ExpressionError("keyword arguments are not allowed")
+        fn, parts = FUNCTIONS[node.func.id], [_compile(a) for a in node.args]
+        fs = [f for f, _ in parts]
+        return (lambda env: _checked(fn(*[f(env) for f in fs]))), sum(k for _, k in parts) + 1
+    raise ExpressionError(f"'{type(node).__name__}' is not allowed in expressions")
 
+
+@functools.lru_cache(maxsize=4096)
+def _compiled_cached(text: str) -> Tuple[Compiled, int]:
     try:
-        value = ev(tree)
+        return _compile(_parse_cached(text))
+    except RecursionError:
+        raise ExpressionError(f"expression {text!r} is nested too deeply") from None
+
+
+def evaluate(text: str, variables: Mapping[str, float]) -> float:
+    """Evaluate ``text`` with ``variables``; returns a float (booleans become 0.0/1.0)."""
+    _parse(text)  # type and length checks
+    fn, operations = _compiled_cached(text.strip())
+    if operations > MAX_EXPRESSION_OPERATIONS:
+        raise ExpressionError(f"more than {MAX_EXPRESSION_OPERATIONS} operations ({operations})")
+    try:
+        value = fn(variables)
     except ExpressionError:
         raise
     except (ArithmeticError, ValueError, TypeError) as exc:
