@@ -1,8 +1,8 @@
 """Output paths checked before any solving: a bad --out fails at once, not after the run.
 
 A figure file needs a format matplotlib can write (decided by its extension) and a
-place it can be created or overwritten; a study directory must be creatable and
-writable. Each check writes nothing that stays behind.
+place it can be created or overwritten; a study directory must take files, or be
+creatable. Each check leaves nothing behind.
 """
 from __future__ import annotations
 
@@ -55,12 +55,19 @@ def _check_writable_file(p: Path, option: str) -> None:
 
 
 def check_output_directory(path: str | os.PathLike, option: str = "--out") -> Path:
-    """Create the directory if needed and check that files can be written into it."""
+    """Check that the directory exists and takes files, or can be created (by checking
+    its nearest existing parent); nothing is created."""
     p = Path(path)
+    probe = p
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if not probe.is_dir():
+        raise OutputPathError(f"{option} {p}: '{probe}' exists and is not a directory")
     try:
-        p.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=p):
+        with tempfile.TemporaryFile(dir=probe):
             pass
     except OSError as exc:
-        raise OutputPathError(f"{option} {p}: cannot write into this directory: {exc.strerror or exc}") from None
+        raise OutputPathError(f"{option} {p}: cannot write into '{probe}': {exc.strerror or exc}") from None
     return p

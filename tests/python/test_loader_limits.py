@@ -343,6 +343,15 @@ def test_cli_study_out_unwritable(capsys, no_solving, monkeypatch):
     assert "--out /proc/study_out: cannot write" in capsys.readouterr().err
 
 
+def test_study_out_checks_create_nothing(tmp_path):
+    from orthograsp.output_paths import OutputPathError, check_output_directory
+    check_output_directory(tmp_path / "a" / "b")
+    assert not (tmp_path / "a").exists() and list(tmp_path.iterdir()) == []
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OutputPathError, match="not a directory"):
+        check_output_directory(tmp_path / "file" / "sub")
+
+
 def test_cli_out_check_leaves_nothing_behind(tmp_path):
     from orthograsp.output_paths import check_figure_path
     target = tmp_path / "fig.svg"
