@@ -21,7 +21,7 @@ tries ORTHOGRASP_FUZZ_EXAMPLES = 500 examples.
 from __future__ import annotations
 
 import copy
-import datetime
+import faulthandler
 import json
 import math
 import os
@@ -284,6 +284,16 @@ def _record(case) -> None:
 
 def check_case(case, counts) -> None:
     _record(case)
+    # two guards: SIGALRM raises in Python code; the faulthandler watchdog also ends a hang
+    # inside the kernel (C++), printing the stacks, which the parent reports with the input
+    faulthandler.dump_traceback_later(2 * EXAMPLE_LIMIT_S, exit=True)
+    try:
+        _check_case(case, counts)
+    finally:
+        faulthandler.cancel_dump_traceback_later()
+
+
+def _check_case(case, counts) -> None:
     with no_hang(EXAMPLE_LIMIT_S, "loading and building one mutated concept"):
         try:
             if "text" in case:
@@ -334,13 +344,15 @@ def test_loader_fuzz(tmp_path):
     code = "import test_loader_fuzz as t; t._child_main()"
     try:
         proc = subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
-                              timeout=EXAMPLES * EXAMPLE_LIMIT_S + 120)
+                              timeout=max(900.0, 3.0 * EXAMPLES))  # ~0.05 s per example unloaded
     except subprocess.TimeoutExpired as exc:
         raise Hang(f"the fuzz run did not finish; last input: {last.read_text() if last.exists() else '?'}") from exc
     tail = (proc.stdout[-4000:] + "\n" + proc.stderr[-4000:]).strip()
     if proc.returncode < 0:
         raise AssertionError(f"the interpreter died by signal {-proc.returncode} on input "
                              f"{last.read_text() if last.exists() else '?'}\n{tail}")
+    if "Timeout (" in proc.stderr:  # the faulthandler watchdog ended a hang
+        raise Hang(f"an example hung (watchdog); input {last.read_text() if last.exists() else '?'}\n{tail}")
     assert proc.returncode == 0, tail
     line = [x for x in proc.stdout.splitlines() if x.startswith("FUZZ-COUNTS ")][-1]
     counts = json.loads(line.split(" ", 1)[1])
