@@ -323,7 +323,8 @@ COUNTS = {k: 0 for k in ("examples", "loaded", "rejected at load", "built static
 
 
 @settings(max_examples=EXAMPLES, deadline=None, database=None, print_blob=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much,
+                                 HealthCheck.large_base_example])
 @given(st.one_of(mutated_data(), mutated_data(), mutated_data(), mutated_text()))
 def fuzz_loader(case):
     """Not collected by pytest: test_loader_fuzz runs it in a child interpreter."""
