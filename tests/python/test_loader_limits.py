@@ -1,6 +1,7 @@
 """Regression tests of issue 11's loader and CLI findings: each input that used to crash,
 hang, exhaust memory or fail late now gives a clean ConceptError (or CLI message) that
 names the file and the field, at load, before any solving. Limits: docs/limits.md."""
+import re
 import subprocess
 import sys
 from importlib import resources
@@ -25,6 +26,32 @@ def variant(tmp_path, old, new, name="variant.toml"):
     p = tmp_path / name
     p.write_text(text.replace(old, new, 1))
     return p
+
+
+def set_fields(text, section, **fields):
+    """text with `key = value` lines of [section] replaced (or added): value is TOML source."""
+    lines = text.splitlines()
+    head = next(i for i, line in enumerate(lines) if re.match(rf"\[{re.escape(section)}\]\s*(#.*)?$", line))
+    end = next((i for i in range(head + 1, len(lines)) if lines[i].startswith("[")), len(lines))
+    for key, value in fields.items():
+        at = [i for i in range(head + 1, end) if re.match(rf"{re.escape(key)}\s*=", lines[i])]
+        if at:
+            lines[at[0]] = f"{key} = {value}"
+        else:
+            lines.insert(head + 1, f"{key} = {value}")
+            end += 1
+    return "\n".join(lines) + "\n"
+
+
+def edited(tmp_path, section, text=None, **fields):
+    """A copy of the shipped concept with fields of one section set (TOML source values)."""
+    p = tmp_path / "edited.toml"
+    p.write_text(set_fields(text or shipped_text(), section, **fields))
+    return p
+
+
+ROLES = "roles" if "\n[roles]" in shipped_text() else "metrics"  # the section naming the engine's roles
+STROKE = "stroke_joint" if ROLES == "roles" else "cylinder_joint"
 
 
 def load_error(source, *needles, overrides=None):
@@ -66,7 +93,7 @@ def test_directory_is_not_read(tmp_path):
 
 def test_52_mb_outline_is_refused_by_the_size_cap(tmp_path):
     points = ", ".join(f"[{i % 97}.125, {i % 89}.5]" for i in range(3_500_000))  # ~52 MB
-    p = variant(tmp_path, "outline = [[0, 2], [36, 2], [36, -2], [0, -2]]", f"outline = [{points}]")
+    p = edited(tmp_path, "bodies.barrel", outline=f"[{points}]")
     assert p.stat().st_size > 50e6
     load_error(p, str(p), f"exceeds the limit of {limits.MAX_FILE_BYTES} bytes")
 
@@ -81,7 +108,7 @@ def test_sparse_huge_file_is_refused_without_reading(tmp_path):
 def test_long_outline_within_the_size_cap(tmp_path):
     n = limits.MAX_LIST_ITEMS + 1
     points = ", ".join("[1, 2]" for _ in range(n))
-    p = variant(tmp_path, "outline = [[0, 2], [36, 2], [36, -2], [0, -2]]", f"outline = [{points}]")
+    p = edited(tmp_path, "bodies.barrel", outline=f"[{points}]")
     load_error(p, "bodies.barrel.outline", f"list of {n} items exceeds the limit of {limits.MAX_LIST_ITEMS}")
 
 
@@ -92,24 +119,24 @@ def test_toml_text_too_long():
 @pytest.mark.parametrize("opening, closing", [("[", "]"), ("{a = ", "}")])
 def test_nesting_1e5_deep_is_a_clean_error(tmp_path, opening, closing):
     depth = 100_000
-    p = variant(tmp_path, 'name = "exemplary"', f'name = "exemplary"\ndeep = {opening * depth}1{closing * depth}')
+    p = edited(tmp_path, "concept", deep=f"{opening * depth}1{closing * depth}")
     load_error(p, str(p), "nested too deeply")
 
 
 def test_nesting_beyond_the_structure_limit(tmp_path):
     depth = limits.MAX_NESTING + 2
-    p = variant(tmp_path, 'name = "exemplary"', f'name = "exemplary"\ndeep = {"[" * depth}1{"]" * depth}')
+    p = edited(tmp_path, "concept", deep=f'{"[" * depth}1{"]" * depth}')
     load_error(p, "concept.deep", f"nested deeper than {limits.MAX_NESTING} levels")
 
 
 def test_long_string(tmp_path):
-    p = variant(tmp_path, 'name = "exemplary"', f'name = "{"x" * (limits.MAX_STRING_LENGTH + 1)}"')
+    p = edited(tmp_path, "concept", name=f'"{"x" * (limits.MAX_STRING_LENGTH + 1)}"')
     err = load_error(p, "concept.name", "characters exceeds the limit")
     assert len(str(err)) < 1000  # the message does not repeat the input
 
 
 def test_nested_power_fails_in_a_field(tmp_path):
-    p = variant(tmp_path, "[bodies.PP]\nmass = 6", '[bodies.PP]\nmass = "((((10**64)**64)**64)**64)**64"')
+    p = edited(tmp_path, "bodies.PP", mass='"((((10**64)**64)**64)**64)**64"')
     load_error(p, str(p), "bodies.PP.mass", "power too large")
 
 
@@ -147,21 +174,17 @@ def test_evaluator_operation_budget(monkeypatch):
 
 
 def test_multistart_grid_of_1e8_starts(tmp_path):
-    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [0, 9999, 1]")
-    text = p.read_text().replace("y = [-15, -150, -15]", "y = [0, -9999, -1]", 1)
-    p.write_text(text)
+    p = edited(tmp_path, "static.multistart", x="[0, 9999, 1]", y="[0, -9999, -1]")
     load_error(p, "static.multistart", "10000 x 10000 = 100000000 points", f"limit of {limits.MAX_GRID_POINTS}")
 
 
 def test_multistart_axis_overflowing_count(tmp_path):
-    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [-1e99, 1e99, 1e-99]")
+    p = edited(tmp_path, "static.multistart", x="[-1e99, 1e99, 1e-99]")
     load_error(p, "static.multistart.x", "grid values")
 
 
 def test_too_many_starts_after_keep(tmp_path):
-    p = variant(tmp_path, "x = [-90, 150, 15]", "x = [0, 99, 1]")
-    text = p.read_text().replace("y = [-15, -150, -15]", "y = [-1, -99, -1]", 1)
-    p.write_text(text.replace('keep = ["y < -20 - r_obj_mm / 2", "hypot(x, y) <= 114", "x >= -52"]', "keep = []"))
+    p = edited(tmp_path, "static.multistart", x="[0, 99, 1]", y="[-1, -99, -1]", keep="[]")
     load_error(p, "static.multistart", f"9900 starts exceed the limit of {limits.MAX_STARTS}")
 
 
@@ -175,59 +198,58 @@ def test_cli_set_1e308():
 
 
 def test_bore_1e308_names_the_field(tmp_path):
-    p = variant(tmp_path, 'bore = "D_c_mm"', "bore = 1e308")
+    p = edited(tmp_path, "actuators.cylinder", bore="1e308")
     load_error(p, "actuators.cylinder.bore", "exceeds the limit")
 
 
 def test_bore_at_the_limit_gives_a_finite_area(tmp_path):
     # 1e100 mm passes the number limit; its square for the area stays finite (1e194 m^2)
-    p = variant(tmp_path, 'bore = "D_c_mm"', "bore = 1e100")
+    p = edited(tmp_path, "actuators.cylinder", bore="1e100")
     area = load_concept(p).resolve("static").actuators["cylinder"].area
     assert area == pytest.approx(3.14159e194 / 4, rel=1e-5)
 
 
 def test_inertia_from_huge_length_stays_finite(tmp_path):
-    p = variant(tmp_path, "[bodies.barrel]                    # origin at H, x towards P1\nmass = 4\nlength = 36",
-                "[bodies.barrel]\nmass = 1e100\nlength = 1e100")
+    p = edited(tmp_path, "bodies.barrel", mass="1e100", length="1e100")
     rc = load_concept(p).resolve("dynamic")
     assert 0 < rc.bodies["barrel"].inertia < float("inf")
 
 
 def test_contact_stiffness_unit_overflow(tmp_path):
-    p = variant(tmp_path, 'contact_stiffness = "N/m^n"', 'contact_stiffness = "N/mm^n"')
-    p.write_text(p.read_text().replace('exponent = "contact_exponent"', "exponent = 1e5", 1))
+    p = edited(tmp_path, "units", contact_stiffness='"N/mm^n"')
+    p = edited(tmp_path, "contact_law", text=p.read_text(), exponent="1e5")
     load_error(p, "contact_law.stiffness", "overflows")
 
 
 @pytest.mark.parametrize("digits", [101, 400, 4000])
 def test_huge_integer_literal(tmp_path, digits):
-    p = variant(tmp_path, "L_T_mm = 50.0", f"L_T_mm = 1{'0' * digits}")
+    p = edited(tmp_path, "parameters", L_T_mm=f"1{'0' * digits}")
     load_error(p, "parameters.L_T_mm", "exceeds the limit")
-    p = variant(tmp_path, "schema_version = 1", f"schema_version = 1{'0' * digits}", "v2.toml")
+    p = edited(tmp_path, "concept", schema_version=f"1{'0' * digits}")
     load_error(p, "concept.schema_version", "exceeds the limit")
 
 
 def test_integer_literal_beyond_python_conversion_limit(tmp_path):
-    p = variant(tmp_path, "L_T_mm = 50.0", f"L_T_mm = 1{'0' * 5000}")  # tomllib: a ValueError, not a decode error
+    p = edited(tmp_path, "parameters", L_T_mm=f"1{'0' * 5000}")  # tomllib: a ValueError, not a decode error
     load_error(p, str(p), "malformed TOML", "4300 digits")
 
 
 # ---- integer and boolean fields -------------------------------------------------------------
 def test_max_retries_3e9(tmp_path):
-    p = variant(tmp_path, "max_retries = 4", "max_retries = 3e9")
+    p = edited(tmp_path, "dynamic", max_retries="3e9")
     load_error(p, str(p), "dynamic.max_retries", f"[0, {limits.MAX_RETRIES}]")
 
 
 @pytest.mark.parametrize("value, needle", [("2.5", "expected an integer"), ("true", "expected an integer"),
                                            ('"4"', "expected an integer"), ("-1", "[0, "), ("nan", "NaN")])
 def test_max_retries_not_an_integer(tmp_path, value, needle):
-    p = variant(tmp_path, "max_retries = 4", f"max_retries = {value}")
+    p = edited(tmp_path, "dynamic", max_retries=value)
     load_error(p, "dynamic.max_retries", needle)
 
 
 @pytest.mark.parametrize("value", ["true", "1.0", '"1"', "2"])
 def test_schema_version_must_be_the_integer_1(tmp_path, value):
-    p = variant(tmp_path, "schema_version = 1", f"schema_version = {value}")
+    p = edited(tmp_path, "concept", schema_version=value)
     load_error(p, "concept.schema_version", "unsupported version")
 
 
@@ -236,30 +258,24 @@ def test_schema_version_must_be_the_integer_1(tmp_path, value):
                                          ("ground.x", "unknown moving body 'ground'"),
                                          ("nobody.phi", "unknown moving body 'nobody'")])
 def test_static_fixed_reference(tmp_path, ref, needle):
-    p = variant(tmp_path, 'fixed = ["object.phi"]', f'fixed = ["{ref}"]')
+    p = edited(tmp_path, "static", fixed=f'["{ref}"]')
     load_error(p, str(p), "static.fixed[0]", needle)
 
 
 def test_missing_start_joint_fails_at_load(tmp_path):
-    p = variant(tmp_path, "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
-                "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0 }")
+    p = edited(tmp_path, "start", joints="{ mcp = 15, pip = 20, dip = 10, tmcp = 0 }")
     load_error(p, str(p), "start.joints", "4 joint(s)", "8 degrees of freedom", "one more joint")
 
 
 def test_extra_start_joint_fails_at_load(tmp_path):
-    p = variant(tmp_path, "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
-                "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50, C = 0 }")
-    text = p.read_text().replace("guess = { C = 0, ", "guess = { ", 1)
-    p.write_text(text)
+    p = edited(tmp_path, "start", joints="{ mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50, C = 0 }",
+               guess="{ P2 = -70, H = 0, P1 = 0, Q = 0, cylinder = 80 }")
     load_error(p, "start.joints", "9 coordinates", "8 degrees of freedom")
 
 
 def test_dynamic_start_joint_that_adds_a_coordinate(tmp_path):
-    p = variant(tmp_path, "[dynamic.start]                            # placement protocol: thumb held open, "
-                          "object held\njoints = { tmcp = -20 }",
-                "[dynamic.start]\njoints = { tmcp = -20, C = 0 }")
-    text = p.read_text().replace("guess = { C = 0, ", "guess = { ", 1)
-    p.write_text(text)
+    p = edited(tmp_path, "dynamic.start", joints="{ tmcp = -20, C = 0 }")
+    p = edited(tmp_path, "start", text=p.read_text(), guess="{ P2 = -70, H = 0, P1 = 0, Q = 0, cylinder = 80 }")
     load_error(p, "start.joints", "dynamic model")
 
 
@@ -274,25 +290,23 @@ def test_hold_named_like_the_actuator_is_rejected_at_load(tmp_path, kind):
 
 
 def test_metrics_mcp_joint_must_be_revolute(tmp_path):
-    p = variant(tmp_path, 'mcp_joint = "mcp"', 'mcp_joint = "cylinder"')
-    load_error(p, "metrics.mcp_joint", "prismatic, not revolute")
+    p = edited(tmp_path, ROLES, mcp_joint='"cylinder"')
+    load_error(p, f"{ROLES}.mcp_joint", "prismatic", "revolute")
 
 
 def test_metrics_cylinder_joint_must_be_prismatic(tmp_path):
-    p = variant(tmp_path, 'cylinder_joint = "cylinder"', 'cylinder_joint = "C"')
-    load_error(p, "metrics.cylinder_joint", "revolute, not prismatic")
+    p = edited(tmp_path, ROLES, **{STROKE: '"C"'})
+    load_error(p, f"{ROLES}.{STROKE}", "revolute", "prismatic")
 
 
 def test_metrics_object_must_be_free(tmp_path):
-    p = variant(tmp_path, 'object = "object"\nmcp_joint', 'object = "B"\nmcp_joint')
-    load_error(p, "metrics.object", "must be a free body")
+    p = edited(tmp_path, ROLES, object='"B"')
+    load_error(p, f"{ROLES}.object", "must be a free body")
 
 
 def test_start_joint_must_be_revolute(tmp_path):
-    p = variant(tmp_path, "guess = { C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, cylinder = 80 }",
-                "guess = { C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, tip = 50 }")
-    p.write_text(p.read_text().replace("joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, tip = 50 }",
-                                       "joints = { mcp = 15, pip = 20, dip = 10, tmcp = 0, cylinder = 80 }", 1))
+    p = edited(tmp_path, "start", joints="{ mcp = 15, pip = 20, dip = 10, tmcp = 0, cylinder = 80 }",
+               guess="{ C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, tip = 50 }")
     load_error(p, "start.joints.cylinder", "must be revolute")
 
 
