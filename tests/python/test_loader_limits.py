@@ -299,9 +299,10 @@ def test_metrics_cylinder_joint_must_be_prismatic(tmp_path):
     load_error(p, f"{ROLES}.{STROKE}", "revolute", "prismatic")
 
 
-def test_metrics_object_must_be_free(tmp_path):
-    p = edited(tmp_path, ROLES, object='"B"')
-    load_error(p, f"{ROLES}.object", "must be a free body")
+def test_object_must_be_free(tmp_path):
+    p = tmp_path / "pinned.toml"
+    p.write_text(shipped_text() + '\n[joints.pin]\ntype = "revolute"\na = "ground/O"\nb = "object/centre"\n')
+    load_error(p, f"{ROLES}.object", "must be a free body", "joint 'pin'")
 
 
 def test_start_joint_must_be_revolute(tmp_path):
@@ -319,15 +320,14 @@ def test_overrides_are_validated_for_both_kinds():
 # ---- CLI: output checked before any solving ------------------------------------------------
 @pytest.fixture
 def no_solving(monkeypatch):
-    """Any solve or build is a test failure: the CLI must refuse first."""
+    """Loading or building a concept is a test failure: the CLI must refuse --out first."""
     import orthograsp.concepts as concepts
-    import orthograsp.solve as solve
 
     def forbidden(*args, **kwargs):
-        raise AssertionError("the CLI solved before checking --out")
+        raise AssertionError("the CLI loaded or built a concept before checking --out")
 
-    for module, name in ((solve, "solve_static"), (solve, "solve_dynamic"), (concepts, "build")):
-        monkeypatch.setattr(module, name, forbidden)
+    for name in ("build", "load_concept"):
+        monkeypatch.setattr(concepts, name, forbidden)
 
 
 @pytest.mark.parametrize("out, needle", [("x.txt", "unsupported figure format ('.txt')"),
