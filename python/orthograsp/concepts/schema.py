@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from . import limits
 from .expressions import ExpressionError, check_identifier, evaluate
@@ -308,14 +308,13 @@ class _Reader:
             raise self.error(p, f"must be > 0, got {x}")
         if nonnegative and not x >= 0:
             raise self.error(p, f"must be >= 0, got {x}")
-        return self.finite_product(p, x, self._factor(kind)) if math.isfinite(x) else x * self._factor(kind)
+        return self.finite(p, lambda: x * self._factor(kind)) if math.isfinite(x) else x * self._factor(kind)
 
-    def finite_product(self, path: str, *factors: float) -> float:
-        """The product of the factors; an error naming the field if it overflows to inf."""
-        x = 1.0
+    def finite(self, path: str, compute: Callable[[], float]) -> float:
+        """compute(), a value derived from the field at path; an error naming the field if
+        it overflows (to inf, or with OverflowError) instead of a silent inf."""
         try:
-            for f in factors:
-                x *= f
+            x = compute()
         except OverflowError:
             x = math.inf
         if not math.isfinite(x):
@@ -610,7 +609,7 @@ def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
                 b.inertia = r.number(bt, "inertia", path, "inertia", positive=True)
             elif "length" in bt:
                 length = r.number(bt, "length", path, "length", positive=True)
-                b.inertia = r.finite_product(f"{path}.length", b.mass, length, length, 1.0 / 12.0)
+                b.inertia = r.finite(f"{path}.length", lambda: b.mass * length**2 / 12.0)
             else:
                 raise r.error(f"{path}.inertia", "missing field (give inertia, or length for m*l^2/12)")
         pts = r.table(bt.get("points", {}), f"{path}.points", required=False)
@@ -704,10 +703,10 @@ def _read_actuators(r, table, check_point) -> Dict[str, RActuator]:
             raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
         if "bore" in at:
             bore = r.number(at, "bore", path, "length", positive=True)
-            area = r.finite_product(f"{path}.bore", math.pi / 4.0, bore, bore)
+            area = r.finite(f"{path}.bore", lambda: math.pi * bore**2 / 4.0)
         else:
-            area = r.finite_product(f"{path}.area", r.number(at, "area", path, DIMENSIONLESS, positive=True),
-                                    r.units["length"], r.units["length"])
+            area_raw = r.number(at, "area", path, DIMENSIONLESS, positive=True)
+            area = r.finite(f"{path}.area", lambda: area_raw * r.units["length"] ** 2)
         pressure = r.number(at, "pressure", path, "pressure", nonnegative=True)
         profile = r.string(at, "dynamic_profile", path, ("constant", "linear", "smooth"), default="constant")
         t0 = r.number(at, "ramp_start", path, "time", default=0.0)
@@ -765,11 +764,7 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
         n = r.number(merged, "exponent", where("exponent"), DIMENSIONLESS, default=1.5, positive=True)
         k_raw = r.number(merged, "stiffness", where("stiffness"), DIMENSIONLESS, positive=True)
         k_unit = r.units["_contact_stiffness_unit"]
-        try:
-            k_scale = 1000.0**n if k_unit == "N/mm^n" else 1.0
-        except OverflowError:
-            k_scale = math.inf
-        k = r.finite_product(f"{where('stiffness')}.stiffness", k_raw, k_scale)
+        k = r.finite(f"{where('stiffness')}.stiffness", lambda: k_raw * (1000.0**n if k_unit == "N/mm^n" else 1.0))
         cr = r.number(merged, "restitution", where("restitution"), DIMENSIONLESS, default=1.0)
         if not 0.0 < cr <= 1.0:
             raise r.error(f"{where('restitution')}.restitution", f"must be in (0, 1], got {cr}")
