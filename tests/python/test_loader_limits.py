@@ -50,8 +50,6 @@ def edited(tmp_path, section, text=None, **fields):
     return p
 
 
-ROLES = "roles" if "\n[roles]" in shipped_text() else "metrics"  # the section naming the engine's roles
-STROKE = "stroke_joint" if ROLES == "roles" else "cylinder_joint"
 
 
 def load_error(source, *needles, overrides=None):
@@ -289,20 +287,20 @@ def test_hold_named_like_the_actuator_is_rejected_at_load(tmp_path, kind):
         build(load_concept(p), kind)
 
 
-def test_metrics_mcp_joint_must_be_revolute(tmp_path):
-    p = edited(tmp_path, ROLES, mcp_joint='"cylinder"')
-    load_error(p, f"{ROLES}.mcp_joint", "prismatic", "revolute")
+def test_roles_mcp_joint_must_be_revolute(tmp_path):
+    p = edited(tmp_path, "roles", mcp_joint='"cylinder"')
+    load_error(p, f"roles.mcp_joint", "prismatic", "revolute")
 
 
-def test_metrics_cylinder_joint_must_be_prismatic(tmp_path):
-    p = edited(tmp_path, ROLES, **{STROKE: '"C"'})
-    load_error(p, f"{ROLES}.{STROKE}", "revolute", "prismatic")
+def test_roles_stroke_joint_must_be_prismatic(tmp_path):
+    p = edited(tmp_path, "roles", stroke_joint='"C"')
+    load_error(p, "roles.stroke_joint", "revolute", "prismatic")
 
 
 def test_object_must_be_free(tmp_path):
     p = tmp_path / "pinned.toml"
     p.write_text(shipped_text() + '\n[joints.pin]\ntype = "revolute"\na = "ground/O"\nb = "object/centre"\n')
-    load_error(p, f"{ROLES}.object", "must be a free body", "joint 'pin'")
+    load_error(p, f"roles.object", "must be a free body", "joint 'pin'")
 
 
 def test_start_joint_must_be_revolute(tmp_path):

@@ -26,7 +26,7 @@ from typing import Callable, Dict, Mapping, Tuple
 
 from .limits import MAX_EXPRESSION_LENGTH, MAX_EXPRESSION_OPERATIONS, MAX_MAGNITUDE, magnitude_problem
 
-__all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "names_in", "check_identifier"]
+__all__ = ["ExpressionError", "FUNCTIONS", "CONSTANTS", "evaluate", "check_identifier"]
 
 
 class ExpressionError(ValueError):
@@ -93,16 +93,6 @@ def _parse_cached(text: str) -> ast.Expression:
         raise ExpressionError(f"cannot parse expression {text!r}: {exc.msg}") from None
     except (RecursionError, MemoryError):
         raise ExpressionError(f"expression {text!r} is nested too deeply") from None
-
-
-def names_in(text: str) -> set:
-    """The variable names an expression refers to (functions and constants excluded)."""
-    tree = _parse(text)
-    out = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Name) and node.id not in FUNCTIONS and node.id not in CONSTANTS:
-            out.add(node.id)
-    return out
 
 
 def _checked(value):

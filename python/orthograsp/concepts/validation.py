@@ -5,7 +5,7 @@ concept is loaded or given overrides, so a concept that one model kind would rej
 is rejected at load, before any solving, whichever kind is asked for. It checks
 
 * the references the section readers cannot check on their own: ``static.fixed``
-  coordinates, the joint types the metrics need, the free object body, and that
+  coordinates, the free object body, and that
   ``[start].joints`` with the object's x, y, phi are as many as the mechanism's degrees
   of freedom (they are the independent coordinates of the equilibrium check);
 * the kernel's own rules (unique element names per kind, ...), by building the kernel
@@ -29,7 +29,7 @@ COORDINATES = ("x", "y", "phi")  # a body's planar coordinates, as in "object.ph
 def validate_resolved(rc: Resolved) -> None:
     """Raise ConceptError (file, field path, reason) if rc cannot be built or solved."""
     _check_fixed(rc)
-    _check_metrics(rc)
+    _check_roles(rc)
     model = _kernel_model(rc)
     _check_degrees_of_freedom(rc, model)
 
@@ -52,22 +52,13 @@ def _joints_of(rc: Resolved, body: str) -> List[str]:
     return [j.name for j in rc.joints.values() if body in (j.a.split("/")[0], j.b.split("/")[0])]
 
 
-def _roles(rc: Resolved):
-    """(section, table): the names the engine gives meaning to ([metrics]; [roles] in later schemas)."""
-    return ("roles", rc.roles) if hasattr(rc, "roles") else ("metrics", rc.metrics)
-
-
-def _check_metrics(rc: Resolved) -> None:
-    section, m = _roles(rc)
-    for key, want in (("mcp_joint", "revolute"), ("pip_joint", "revolute"), ("cylinder_joint", "prismatic"),
-                      ("stroke_joint", "prismatic")):
-        name = getattr(m, key, None)
-        if name and name in rc.joints and rc.joints[name].type != want:
-            raise _error(rc, f"{section}.{key}", f"joint '{name}' is {rc.joints[name].type}, not {want}")
-    joined = _joints_of(rc, m.object)
+def _check_roles(rc: Resolved) -> None:
+    """The object is free and the start joints are revolute (the role types are checked
+    by the [roles] reader)."""
+    obj = rc.roles.object
+    joined = _joints_of(rc, obj)
     if joined:
-        raise _error(rc, f"{section}.object", f"the object '{m.object}' must be a free body, but joint "
-                                           f"'{joined[0]}' connects it")
+        raise _error(rc, "roles.object", f"the object '{obj}' must be a free body, but joint '{joined[0]}' connects it")
     for name in rc.start.joints:
         if rc.joints[name].type != "revolute":
             raise _error(rc, f"start.joints.{name}", f"joint '{name}' is prismatic: the prescribed start joints "
