@@ -219,6 +219,7 @@ def _cmd_sweep(args) -> int:
         raise CliError("sweep: --sample needs --seed S (the same seed gives the same cases)")
     if args.ranges and args.sample is None:
         raise CliError("sweep: --range goes with --sample N")
+    _check_out(args.out, directory=True)
     try:
         grid = parse_grid(args.grid) if args.grid else None
         ranges = parse_range(args.ranges or []) if args.sample is not None else None
@@ -254,6 +255,7 @@ def _cmd_compare(args) -> int:
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
+    _check_out(args.out, directory=True)
     try:
         grids = parse_compare_grid(args.grid)
         table = compare(args.concepts, grids=grids, models=models, out=Path(args.out), jobs=args.jobs,

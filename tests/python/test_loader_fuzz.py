@@ -37,6 +37,7 @@ from hypothesis import strategies as st
 import orthograsp as og
 from guards import Hang, no_hang
 from orthograsp.concepts import ConceptError, MODEL_KINDS, build, load_concept, shipped_concepts
+from orthograsp.concepts.expressions import ExpressionError, evaluate
 from orthograsp.concepts.schema import concept_from_data
 
 EXAMPLES = int(os.environ.get("ORTHOGRASP_FUZZ_EXAMPLES", "500"))
@@ -169,14 +170,25 @@ def m_expression(draw, data, path):
 GEOMETRY = ("derived", "bodies", "joints", "springs", "actuators", "shapes", "contact_law", "contacts",
             "inequalities", "holds", "start")
 REFERENCES = ("type", "a", "b", "joint", "point", "body", "circle", "segment", "group", "law", "dynamic_profile",
-              "contact", "p1", "p2", "p3")
+              "contact", "p1", "p2", "p3", "role", "colour")
+NAMES = {k: 1.0 for r in RESOLVED.values() for kind in MODEL_KINDS for k in r[kind].variables}
+
+
+def is_expression(text: str) -> bool:
+    """text evaluates over the shipped concepts' parameter and derived names (so it is not
+    a reference, a choice or a colour)."""
+    try:
+        evaluate(text, NAMES)
+        return True
+    except ExpressionError:
+        return False
 
 
 def numeric_field(path, value) -> bool:
     """A number, or an expression in a numeric field (not a reference or a choice)."""
     if isinstance(value, bool) or not isinstance(value, (int, float, str)) or path[0] not in GEOMETRY:
         return False
-    return not (isinstance(value, str) and path[-1] in REFERENCES)
+    return not isinstance(value, str) or (path[-1] not in REFERENCES and is_expression(value))
 
 
 def m_number_as_expression(draw, data, path):

@@ -355,6 +355,13 @@ def test_cli_study_out_unwritable(capsys, no_solving, monkeypatch):
     assert "--out /proc/study_out: cannot write" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("argv", [["sweep", "exemplary", "--grid", "L_T_mm=40:60:3"],
+                                  ["compare", "exemplary", "lever"]])
+def test_cli_sweep_and_compare_out_unwritable(capsys, no_solving, argv):
+    assert cli.main(argv + ["--out", "/proc/run_out"]) == 1
+    assert "--out /proc/run_out: cannot write" in capsys.readouterr().err
+
+
 def test_study_out_checks_create_nothing(tmp_path):
     from orthograsp.output_paths import OutputPathError, check_output_directory
     check_output_directory(tmp_path / "a" / "b")
