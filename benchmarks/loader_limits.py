@@ -7,6 +7,7 @@ Prints wall and CPU time per input; nothing is asserted (on a shared machine the
 times are loaded numbers, the CPU times less so). Each hostile input must end in a
 ConceptError; the script says which error.
 """
+import re
 import tempfile
 import time
 from importlib import resources
@@ -48,8 +49,11 @@ def main() -> None:
                                                         '[bodies.PP]\nmass = "((((10**64)**64)**64)**64)**64"'))
         deep = "[" * 100_000 + "1" + "]" * 100_000
         timed("nesting 1e5 deep", variant(d, "deep.toml", 'name = "exemplary"', f'name = "exemplary"\nx = {deep}'))
-        grid = variant(d, "grid.toml", "x = [-90, 150, 15]", "x = [0, 9999, 1]")
-        grid.write_text(grid.read_text().replace("y = [-15, -150, -15]", "y = [0, -9999, -1]", 1))
+        grid = d / "grid.toml"
+        head, rest = SHIPPED.split("[static.multistart]", 1)
+        rest = re.sub(r"^x = .*$", "x = [0, 9999, 1]", rest, count=1, flags=re.M)
+        rest = re.sub(r"^y = .*$", "y = [0, -9999, -1]", rest, count=1, flags=re.M)
+        grid.write_text(head + "[static.multistart]" + rest)
         timed("multistart grid of 1e8 starts", grid)
         timed("--set L_T_mm=1e308", "exemplary", {"L_T_mm": 1e308})
         timed("bore = 1e308", variant(d, "bore.toml", 'bore = "D_c_mm"', "bore = 1e308"))
