@@ -118,6 +118,7 @@ def _cmd_study(args) -> int:
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
     models = [m.strip() for m in args.models.split(",") if m.strip()]
+    _check_out(args.out, directory=True)
     concept = load_concept(args.concept)
     application = paper.PaperStudy() if paper.applies_to(concept) else None
     _use_agg()
@@ -147,8 +148,8 @@ def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
     from .engine import compare_with_static, evaluate, static_reference
 
-    if args.out and not args.out.lower().endswith(".png"):
-        raise CliError(f"--out {args.out}: expected a .png file")
+    if args.out:
+        _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
     res = evaluate(build(concept, args.model), args.model)
     if args.model == "dynamic" and res.success and not args.no_reference:
@@ -169,6 +170,16 @@ def _cmd_solve(args) -> int:
         print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def _check_out(path: str, directory: bool = False) -> None:
+    """--out checked before anything is solved (format, directory, permissions)."""
+    from .output_paths import OutputPathError, check_figure_path, check_output_directory
+
+    try:
+        check_output_directory(path) if directory else check_figure_path(path)
+    except OutputPathError as exc:
+        raise CliError(str(exc)) from None
 
 
 def _summary(res) -> str:
@@ -216,6 +227,7 @@ def _cmd_sweep(args) -> int:
         raise CliError("sweep: --sample needs --seed S (the same seed gives the same cases)")
     if args.ranges and args.sample is None:
         raise CliError("sweep: --range goes with --sample N")
+    _check_out(args.out, directory=True)
     try:
         grid = parse_grid(args.grid) if args.grid else None
         ranges = parse_range(args.ranges or []) if args.sample is not None else None
@@ -251,6 +263,7 @@ def _cmd_compare(args) -> int:
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
+    _check_out(args.out, directory=True)
     try:
         grids = parse_compare_grid(args.grid)
         table = compare(args.concepts, grids=grids, models=models, out=Path(args.out), jobs=args.jobs,
@@ -270,8 +283,7 @@ def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
 
-    if not args.out.lower().endswith(".png"):
-        raise CliError(f"--out {args.out}: expected a .png file")
+    _check_out(args.out)
     if args.result:
         from .cli_views import show_result
 

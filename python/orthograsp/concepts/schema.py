@@ -13,16 +13,17 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
+from . import limits
 from .cables import read_cables
 from .expressions import ExpressionError, check_identifier, evaluate
 
-__all__ = ["ConceptError", "Concept", "Resolved", "RRoles", "RGrasp", "BODY_ROLES", "load_concept", "shipped_concepts", "UNITS", "MODEL_KINDS"]
+__all__ = ["ConceptError", "Concept", "Resolved", "RRoles", "RGrasp", "BODY_ROLES", "load_concept", "concept_from_data",
+           "shipped_concepts", "UNITS", "MODEL_KINDS"]
 
 MODEL_KINDS = ("static", "dynamic")
 
@@ -31,6 +32,8 @@ class ConceptError(ValueError):
     """A concept file (or an override) is invalid. The message names file, field and reason."""
 
     def __init__(self, source: str, path: str, reason: str):
+        reason = reason if len(reason) <= 600 else reason[:600] + " ..."  # readable whatever the input
+        source = source if len(source) <= 300 else source[:300] + " ..."
         self.source, self.path, self.reason = source, path, reason
         where = f"{source}: {path}: " if path else f"{source}: "
         super().__init__(where + reason)
@@ -310,6 +313,8 @@ class _Reader:
         if isinstance(value, bool):
             raise self.error(path, "expected a number or an expression string, got a boolean")
         if isinstance(value, (int, float)):
+            if limits.magnitude_problem(value):  # before float(): a huge integer would overflow it
+                raise self.error(path, limits.magnitude_problem(value))
             x = float(value)
         elif isinstance(value, str):
             try:
@@ -318,8 +323,9 @@ class _Reader:
                 raise self.error(path, str(exc)) from None
         else:
             raise self.error(path, f"expected a number or an expression string, got {type(value).__name__}")
-        if math.isnan(x):
-            raise self.error(path, "is NaN")
+        problem = limits.magnitude_problem(x)
+        if problem:
+            raise self.error(path, problem)
         return x
 
     def number(self, table: Mapping[str, Any], key: str, path: str, kind: str, default: Any = None,
@@ -337,7 +343,32 @@ class _Reader:
             raise self.error(p, f"must be > 0, got {x}")
         if nonnegative and not x >= 0:
             raise self.error(p, f"must be >= 0, got {x}")
-        return x * self._factor(kind)
+        return self.finite(p, lambda: x * self._factor(kind)) if math.isfinite(x) else x * self._factor(kind)
+
+    def finite(self, path: str, compute: Callable[[], float]) -> float:
+        """compute(), a value derived from the field at path; an error naming the field if
+        it overflows (to inf, or with OverflowError) instead of a silent inf."""
+        try:
+            x = compute()
+        except OverflowError:
+            x = math.inf
+        if not math.isfinite(x):
+            raise self.error(path, "the value overflows in SI units")
+        return x
+
+    def integer(self, table: Mapping[str, Any], key: str, path: str, default: int, lo: int, hi: int) -> int:
+        """An integer field (a whole number, not a boolean) in [lo, hi]."""
+        p = f"{path}.{key}"
+        value = table.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(p, f"expected an integer, got {type(value).__name__}")
+        if limits.magnitude_problem(value):
+            raise self.error(p, limits.magnitude_problem(value))
+        if not (math.isfinite(value) and value == math.floor(value)):
+            raise self.error(p, f"expected an integer, got {value}")
+        if not lo <= value <= hi:
+            raise self.error(p, f"must be in [{lo}, {hi}], got {value:g}")
+        return int(value)
 
     def _factor(self, kind: str) -> float:
         return 1.0 if kind == DIMENSIONLESS else self.units[kind]
@@ -438,8 +469,11 @@ class Concept:
         return values
 
     def validate(self) -> None:
+        """Resolve and check every model kind (see concepts/validation.py)."""
+        from .validation import validate_resolved  # it builds kernel models: imported late
+
         for kind in MODEL_KINDS:
-            self.resolve(kind)
+            validate_resolved(self.resolve(kind))
 
     # -- resolution ------------------------------------------------------------------
     def resolve(self, kind: str = "static") -> Resolved:
@@ -508,9 +542,13 @@ def _check_override(source: str, key: str, value: Any, known: Mapping[str, float
             raise ConceptError(source, f"parameters.{key}", f"'{value}' is not a number") from None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConceptError(source, f"parameters.{key}", f"expected a number, got {type(value).__name__}")
+    if isinstance(value, int) and limits.magnitude_problem(value):  # before float(): it could overflow
+        raise ConceptError(source, f"parameters.{key}", limits.magnitude_problem(value))
     value = float(value)
     if not math.isfinite(value):
         raise ConceptError(source, f"parameters.{key}", f"must be finite, got {value}")
+    if limits.magnitude_problem(value):
+        raise ConceptError(source, f"parameters.{key}", limits.magnitude_problem(value))
     return value
 
 
@@ -519,11 +557,16 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
 
     Raises :class:`ConceptError` for anything invalid (file, field path and reason)."""
     text, where = _read_source(source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConceptError(where, "", f"malformed TOML: {exc}") from None
+    data = limits.parse_toml(text, _Reader(where, {}, {}).error)
+    return concept_from_data(data, where, overrides)
+
+
+def concept_from_data(data: Any, where: str = "<data>", overrides: Optional[Mapping[str, Any]] = None) -> Concept:
+    """A concept from parsed TOML data (a dict as tomllib returns it), checked as
+    :func:`load_concept` checks a file; ``where`` names the source in errors."""
     r = _Reader(where, {}, {})
+    r.table(data, "")
+    limits.check_structure(data, r.error)
     for key in data:
         if key == "metrics":
             raise r.error(key, "replaced by [roles] (object, mcp_joint, pip_joint, pip_contacts, actuator, "
@@ -533,8 +576,9 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
     head = r.table(data.get("concept"), "concept")
     r.keys(head, "concept", ("name", "schema_version", "description"), ("name", "schema_version"))
     name = r.string(head, "name", "concept")
-    if head["schema_version"] != 1:
-        raise r.error("concept.schema_version", f"unsupported version {head['schema_version']!r} (this is 1)")
+    version = head["schema_version"]
+    if isinstance(version, bool) or not isinstance(version, int) or version != 1:
+        raise r.error("concept.schema_version", f"unsupported version {version!r} (this is the integer 1)")
     params_table = r.table(data.get("parameters"), "parameters")
     parameters: Dict[str, float] = {}
     for key, value in params_table.items():
@@ -542,8 +586,11 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
             raise r.error(f"parameters.{key}", "not a valid parameter name (a Python-style identifier)")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise r.error(f"parameters.{key}", "a parameter must be a number (expressions go to [derived])")
-        if not math.isfinite(float(value)):
-            raise r.error(f"parameters.{key}", f"must be finite, got {value}")
+        if (isinstance(value, int) and limits.magnitude_problem(value)) or not math.isfinite(float(value)):
+            raise r.error(f"parameters.{key}", f"must be finite, got {value}" if isinstance(value, float)
+                          else limits.magnitude_problem(value))
+        if limits.magnitude_problem(value):
+            raise r.error(f"parameters.{key}", limits.magnitude_problem(value))
         parameters[key] = float(value)
     for kind in MODEL_KINDS:
         section = data.get(kind) or {}
@@ -552,32 +599,29 @@ def load_concept(source: Any, overrides: Optional[Mapping[str, Any]] = None) -> 
         for key, value in kp.items():
             if key not in parameters:
                 raise r.error(f"{kind}.parameters.{key}", f"unknown parameter '{key}' (declare it in [parameters])")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
-                raise r.error(f"{kind}.parameters.{key}", "expected a finite number")
+            if (isinstance(value, bool) or not isinstance(value, (int, float)) or limits.magnitude_problem(value)
+                    or not math.isfinite(float(value))):
+                raise r.error(f"{kind}.parameters.{key}",
+                              f"expected a finite number within ±{limits.MAX_MAGNITUDE:g}")
     concept = Concept(name, where, data, parameters)
     concept = concept.with_overrides(overrides or {})  # validates both model kinds
     return concept
 
 
 def _read_source(source: Any) -> Tuple[str, str]:
+    if isinstance(source, str) and "\n" in source:  # TOML text (it may well contain '/' and '.toml')
+        return source, "<string>"
     if isinstance(source, Path) or (isinstance(source, str) and (source.endswith(".toml") or "/" in source)):
         path = Path(source)
-        try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except OSError as exc:
-            raise ConceptError(str(path), "", f"cannot read the file: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise ConceptError(str(path), "", "not a UTF-8 text file") from None
-    if isinstance(source, str) and "\n" not in source:
+        return limits.read_limited(path, lambda p, why: ConceptError(str(path), p, why)), str(path)
+    if isinstance(source, str):
         names = shipped_concepts()
         if source in names:
             text = resources.files(__package__).joinpath(source + ".toml").read_text(encoding="utf-8")
             return text, f"{source}.toml (shipped)"
-        if Path(source).exists():
-            return Path(source).read_text(encoding="utf-8"), source
-        raise ConceptError(source, "", f"no such file, and not a shipped concept ({', '.join(names)})")
-    if isinstance(source, str):
-        return source, "<string>"
+        if "\0" not in source and Path(source).exists():
+            return limits.read_limited(Path(source), lambda p, why: ConceptError(source, p, why)), source
+        raise ConceptError(source[:200], "", f"no such file, and not a shipped concept ({', '.join(names)})")
     raise ConceptError(str(source), "", "expected a path, a shipped concept name or TOML text")
 
 
@@ -616,7 +660,7 @@ def _read_bodies(r: _Reader, table: Any) -> Dict[str, RBody]:
                 b.inertia = r.number(bt, "inertia", path, "inertia", positive=True)
             elif "length" in bt:
                 length = r.number(bt, "length", path, "length", positive=True)
-                b.inertia = b.mass * length**2 / 12.0
+                b.inertia = r.finite(f"{path}.length", lambda: b.mass * length**2 / 12.0)
             else:
                 raise r.error(f"{path}.inertia", "missing field (give inertia, or length for m*l^2/12)")
         if "role" in bt:
@@ -716,9 +760,10 @@ def _read_actuators(r, table, check_point) -> Dict[str, RActuator]:
             raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
         if "bore" in at:
             bore = r.number(at, "bore", path, "length", positive=True)
-            area = math.pi * bore**2 / 4.0
+            area = r.finite(f"{path}.bore", lambda: math.pi * bore**2 / 4.0)
         else:
-            area = r.number(at, "area", path, DIMENSIONLESS, positive=True) * r.units["length"] ** 2
+            area_raw = r.number(at, "area", path, DIMENSIONLESS, positive=True)
+            area = r.finite(f"{path}.area", lambda: area_raw * r.units["length"] ** 2)
         pressure = r.number(at, "pressure", path, "pressure", nonnegative=True)
         profile = r.string(at, "dynamic_profile", path, ("constant", "linear", "smooth"), default="constant")
         t0 = r.number(at, "ramp_start", path, "time", default=0.0)
@@ -777,7 +822,7 @@ def _read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
         n = r.number(merged, "exponent", where("exponent"), DIMENSIONLESS, default=1.5, positive=True)
         k_raw = r.number(merged, "stiffness", where("stiffness"), DIMENSIONLESS, positive=True)
         k_unit = r.units["_contact_stiffness_unit"]
-        k = k_raw * (1000.0**n if k_unit == "N/mm^n" else 1.0)
+        k = r.finite(f"{where('stiffness')}.stiffness", lambda: k_raw * (1000.0**n if k_unit == "N/mm^n" else 1.0))
         cr = r.number(merged, "restitution", where("restitution"), DIMENSIONLESS, default=1.0)
         if not 0.0 < cr <= 1.0:
             raise r.error(f"{where('restitution')}.restitution", f"must be in (0, 1], got {cr}")
@@ -983,9 +1028,10 @@ def _grid(r, spec, path) -> List[float]:
     a, b, s = (r.raw_number(v, f"{path}[{i}]") for i, v in enumerate(spec))
     if s == 0 or (b - a) / s < 0 or not all(map(math.isfinite, (a, b, s))):
         raise r.error(path, "step must be non-zero and point from start to stop")
-    n = int(math.floor((b - a) / s + 1e-9)) + 1
-    if n > 10000:
-        raise r.error(path, "more than 10000 grid values")
+    count = (b - a) / s + 1e-9
+    if not count < limits.MAX_GRID_POINTS:
+        raise r.error(path, f"more than {limits.MAX_GRID_POINTS} grid values")
+    n = int(math.floor(count)) + 1
     return [a + i * s for i in range(n)]
 
 
@@ -1017,6 +1063,9 @@ def _read_static(r, table, variables, units, base_object) -> RStatic:
     dxs, dys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
     ox, oy = base_object[0] / units["length"], base_object[1] / units["length"]
     keep = r.strings(ms, "keep", "static.multistart", default=[])
+    if len(dxs) * len(dys) > limits.MAX_GRID_POINTS:
+        raise r.error("static.multistart", f"the grid has {len(dxs)} x {len(dys)} = {len(dxs) * len(dys)} points, "
+                                           f"more than the limit of {limits.MAX_GRID_POINTS}")
     starts = []
     for dy in dys:
         for dx in dxs:
@@ -1031,6 +1080,8 @@ def _read_static(r, table, variables, units, base_object) -> RStatic:
                 starts.append((x * units["length"], y * units["length"]))
     if not starts:
         raise r.error("static.multistart", "the grid and keep rules leave no start")
+    if len(starts) > limits.MAX_STARTS:
+        raise r.error("static.multistart", f"{len(starts)} starts exceed the limit of {limits.MAX_STARTS}")
     return RStatic(backend, stages, fixed, tol, kkt, ctol, starts)
 
 
@@ -1049,8 +1100,5 @@ def _read_dynamic(r, table) -> RDynamic:
                    r.string(t, "linear_solver", "dynamic", choices=("klu", "dense")) if "linear_solver" in t else None,
                    num("atol_algebraic", DIMENSIONLESS, positive=True))
     if "max_retries" in t:
-        n = r.number(t, "max_retries", "dynamic", DIMENSIONLESS, nonnegative=True)
-        if n != int(n) or n > 1000:
-            raise r.error("dynamic.max_retries", f"must be a whole number in [0, 1000], got {n:g}")
-        out.max_retries = int(n)
+        out.max_retries = r.integer(t, "max_retries", "dynamic", default=0, lo=0, hi=limits.MAX_RETRIES)
     return out
