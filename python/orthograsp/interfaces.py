@@ -172,11 +172,9 @@ def interface_columns(forces: Optional[Mapping[str, InterfaceForce]], rc=None) -
 
 
 def _solver_options(kind: str, built):
-    try:  # late: the solve layer imports this module
-        from . import engine as layer
-    except ImportError:
-        from . import solve as layer
-    return getattr(layer, f"{kind}_options")(built)
+    from . import engine  # late: the engine imports this module
+
+    return getattr(engine, f"{kind}_options")(built)
 
 
 def static_multipliers(built, q: np.ndarray) -> Optional[np.ndarray]:

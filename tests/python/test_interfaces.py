@@ -9,16 +9,15 @@ from orthograsp import _core
 from orthograsp.concepts import ConceptError, build, exemplary, load_concept
 from orthograsp.interfaces import _solver_options, body_force_balance, interface_forces, static_multipliers
 
-try:  # the engine's one entry point, or the solve module before it
-    from orthograsp.engine import evaluate
+from orthograsp.engine import evaluate
 
-    def solve_static(built):
-        return evaluate(built, "static")
 
-    def solve_dynamic(built):
-        return evaluate(built, "dynamic")
-except ImportError:
-    from orthograsp.solve import solve_dynamic, solve_static
+def solve_static(built):
+    return evaluate(built, "static")
+
+
+def solve_dynamic(built):
+    return evaluate(built, "dynamic")
 
 
 @pytest.fixture(scope="module")
