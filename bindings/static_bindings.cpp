@@ -35,6 +35,9 @@ StaticLinearSolver parse_linear_solver(const std::string& name) {
 }  // namespace
 
 void bind_static(py::module_& m) {
+  py::enum_<MultistartMode>(m, "MultistartMode", "Static multistart: Fast (default) or Exhaustive (the reference).")
+      .value("Fast", MultistartMode::Fast)
+      .value("Exhaustive", MultistartMode::Exhaustive);
   py::class_<StaticOptions>(m, "StaticOptions", "Options of the static model (see static_solver.hpp).")
       .def(py::init<>())
       .def_property(
@@ -64,6 +67,10 @@ void bind_static(py::module_& m) {
                      "Ipopt: start each continuation stage from the previous stage's multipliers")
       .def_readwrite("fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
       .def_readwrite("stability_tolerance", &StaticOptions::stability_tolerance)
+      .def_readwrite("multistart", &StaticOptions::multistart, "MultistartMode.Fast or MultistartMode.Exhaustive")
+      .def_readwrite("max_starts", &StaticOptions::max_starts, "more starts raise ValueError")
+      .def_readwrite("max_total_wall_time", &StaticOptions::max_total_wall_time,
+                     "s per solve (all starts and stages); status 'time_limit' when reached")
       .def_readwrite("threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
       .def_readwrite("merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
       .def_readwrite("prune_starts", &StaticOptions::prune_starts)

@@ -34,7 +34,7 @@ std::string format(double v) {
 }  // namespace
 
 void run_stage(const Model& model, int stage, bool final_stage, StageState& s, const StaticOptions& options,
-               double energy_scale) {
+               double energy_scale, bool newton_first) {
   const auto t0 = std::chrono::steady_clock::now();
   const StaticProblem problem(model, s.q, options.fixed_coordinates, options.length_scale, energy_scale);
   BackendSettings settings;
@@ -53,8 +53,25 @@ void run_stage(const Model& model, int stage, bool final_stage, StageState& s, c
     settings.warm_mu = s.last.mu;
   }
   const VectorXd x0 = problem.variables(s.q);
-  BackendOutcome out = options.backend == StaticBackend::Ipopt ? solve_with_ipopt(problem, x0, settings)
-                                                               : solve_with_slsqp(problem, x0, settings);
+  BackendOutcome out;
+  bool solved = false;
+  if (newton_first) {
+    BackendSettings tight = settings;
+    tight.tolerance = options.tolerance;  // cheap to converge fully: merged points stay merged
+    tight.max_iterations = std::min(settings.max_iterations, 100);
+    out = solve_with_newton(problem, x0, tight);
+    add(s.statistics, "newton_calls", 1);
+    add(s.statistics, "newton_iterations", out.iterations);
+    solved = out.backend_success && out.x.allFinite();
+    if (!solved) {
+      add(s.statistics, "newton_fallbacks", 1);
+      s.notes += "stage " + std::to_string(stage) + ": " + out.message + ", Ipopt fallback; ";
+      add(s.statistics, "evaluation_time", out.evaluation_time);
+    }
+  }
+  if (!solved)
+    out = options.backend == StaticBackend::Ipopt ? solve_with_ipopt(problem, x0, settings)
+                                                  : solve_with_slsqp(problem, x0, settings);
   add(s.statistics, "backend_calls", 1);
   add(s.statistics, "iterations", out.iterations);
   add(s.statistics, "objective_evaluations", out.objective_evaluations);

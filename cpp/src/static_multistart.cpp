@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <atomic>
 #include <mutex>
 
 #include "orthograsp/assembly.hpp"
@@ -80,90 +81,144 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
     throw std::invalid_argument("StaticSolver.solve_multistart: non-finite q0 or starts");
   const int body = rule_model.grasp_indices().object;
   const int num_starts = static_cast<int>(starts.rows());
+  if (num_starts > options_.max_starts)
+    throw std::invalid_argument("StaticSolver.solve_multistart: " + std::to_string(num_starts) +
+                                " starts exceed StaticOptions.max_starts = " + std::to_string(options_.max_starts));
+  const bool fast = options_.multistart == MultistartMode::Fast && options_.backend == StaticBackend::Ipopt &&
+                    options_.hessian == StaticHessian::Exact;
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  std::atomic<bool> out_of_time{false};
 
-  // Assemble every start: the object's centre of mass prescribed, fixed coordinates kept.
+  // Assembly of one start: the object's centre of mass prescribed, fixed coordinates kept.
   std::vector<StageState> states(num_starts);
-  std::vector<int> alive;
-  int assembly_failures = 0;
-  std::mutex mutex;
-  parallel_for(num_starts, options_.threads, [&](int i) {
+  std::vector<char> assembled(num_starts, 0);
+  auto assemble_start = [&](int i) {
     std::vector<Prescription> p = {Prescription::body(body, 0, starts(i, 0)), Prescription::body(body, 1, starts(i, 1))};
     for (int c : options_.fixed_coordinates)
       if (c / 3 + 1 != body || c % 3 == 2) p.push_back(Prescription::body(c / 3 + 1, c % 3, q0[c]));
     try {
       states[i].q = assemble(model_, q0, p).q;
+      assembled[i] = 1;
     } catch (const std::exception&) {
       states[i].q.resize(0);
     }
-  });
-  for (int i = 0; i < num_starts; ++i) {
-    if (states[i].q.size() == 0) ++assembly_failures;
-    else alive.push_back(i);
-  }
+  };
   const double energy_scale = options_.energy_scale > 0.0 ? options_.energy_scale
                                                           : reference_energy(model_, q0, options_.length_scale);
-
   const int final_stage = static_cast<int>(chain_.size()) - 1;
-  int pruned = 0;
-  for (int k = 0; k <= final_stage; ++k) {
-    std::vector<int> running;
-    for (int i : alive)
-      if (!states[i].settled) running.push_back(i);
-    parallel_for(static_cast<int>(running.size()), options_.threads, [&](int t) {
-      StageState& s = states[running[t]];
-      try {
-        run_stage(chain_[k], k, k == final_stage, s, options_, energy_scale);
-      } catch (const std::exception& e) {
-        s.notes += std::string("stage failed with an exception: ") + e.what() + "; ";
-      }
-    });
-    // A start whose object touches nothing cannot come to hold it by stiffening contacts.
-    if (options_.prune_starts && k < final_stage)
-      for (int i : running)
-        if (!states[i].settled && states[i].last.backend_success && !object_touched(chain_[k], states[i].q, body)) {
-          states[i].settled = true;
-          states[i].notes += "pruned after stage " + std::to_string(k) + ": the object touches nothing; ";
-          pruned += states[i].starts;
+  int pruned = 0, assembly_failures = 0, converged_starts = 0;
+
+  // Runs a batch of starts through the chain in lockstep (merging after every stage);
+  // returns the distinct states left at the end.
+  auto run_chain = [&](const std::vector<int>& batch) {
+    std::vector<int> alive;
+    for (int i : batch) {
+      if (assembled[i]) alive.push_back(i);
+      else ++assembly_failures;
+    }
+    for (int k = 0; k <= final_stage && !out_of_time; ++k) {
+      std::vector<int> running;
+      for (int i : alive)
+        if (!states[i].settled) running.push_back(i);
+      parallel_for(static_cast<int>(running.size()), options_.threads, [&](int t) {
+        StageState& s = states[running[t]];
+        if (elapsed() > options_.max_total_wall_time) {
+          out_of_time = true;
+          return;
         }
-    alive = merge_states(states, alive, options_.merge_tolerance);
+        try {
+          run_stage(chain_[k], k, k == final_stage, s, options_, energy_scale, fast);
+        } catch (const std::exception& e) {
+          s.notes += std::string("stage failed with an exception: ") + e.what() + "; ";
+        }
+      });
+      // A start whose object touches nothing cannot come to hold it by stiffening contacts.
+      if (options_.prune_starts && k < final_stage)
+        for (int i : running)
+          if (!states[i].settled && states[i].last.backend_success && !object_touched(chain_[k], states[i].q, body)) {
+            states[i].settled = true;
+            states[i].notes += "pruned after stage " + std::to_string(k) + ": the object touches nothing; ";
+            pruned += states[i].starts;
+          }
+      alive = merge_states(states, alive, options_.merge_tolerance);
+    }
+    return alive;
+  };
+
+  // Verifies the end states at the model as given and adds each distinct point to r.minima.
+  Result r;
+  std::vector<Result> finals;           // one per distinct end state
+  std::vector<int> minimum_of;          // finals -> r.minima index (-1: did not converge)
+  std::vector<int> final_state;         // finals -> state index
+  auto collect = [&](const std::vector<int>& alive) {
+    std::vector<Result> batch(alive.size());
+    parallel_for(static_cast<int>(alive.size()), options_.threads, [&](int t) {
+      batch[t] = finish_static_result(model_, states[alive[t]], options_, energy_scale, final_stage);
+    });
+    for (size_t t = 0; t < alive.size(); ++t) {
+      finals.push_back(std::move(batch[t]));
+      final_state.push_back(alive[t]);
+      minimum_of.push_back(-1);
+      const Result& f = finals.back();
+      if (!f.success) continue;
+      converged_starts += states[alive[t]].starts;
+      // Starts that merged only now (e.g. pruned vs continued) are one minimum.
+      int same = -1;
+      for (size_t j = 0; j < r.minima.size(); ++j)
+        if (same_point(r.minima[j].q, f.q, options_.merge_tolerance)) same = static_cast<int>(j);
+      if (same >= 0) {
+        r.minima[same].starts += states[alive[t]].starts;
+        minimum_of.back() = same;
+        continue;
+      }
+      Minimum mn;
+      mn.q = f.q;
+      mn.energy = f.statistics.at("energy");
+      mn.kkt_residual = f.statistics.at("kkt_residual");
+      mn.stability = f.stability;
+      mn.starts = states[alive[t]].starts;
+      mn.grasp = evaluate_grasp(rule_model, kStaticTime, mn.q);
+      mn.hold_force = mn.grasp.hold_force;
+      mn.holds_object = mn.grasp.holds;
+      minimum_of.back() = static_cast<int>(r.minima.size());
+      r.minima.push_back(mn);
+    }
+  };
+
+  int starts_run = 0;
+  if (!fast) {
+    // Exhaustive: every start through every stage.
+    parallel_for(num_starts, options_.threads, assemble_start);
+    std::vector<int> all(num_starts);
+    for (int i = 0; i < num_starts; ++i) all[i] = i;
+    collect(run_chain(all));
+    starts_run = num_starts;
+  } else {
+    // Fast: starts in order of distance from the object's position in q0 (the concept's
+    // placement), one batch of `threads` starts at a time, until a batch ends with a
+    // stable point that holds the object. Later starts are not run (starts_skipped).
+    const Eigen::Vector2d placed(q0[model_.bodies()[body].coordinate], q0[model_.bodies()[body].coordinate + 1]);
+    std::vector<int> order(num_starts);
+    for (int i = 0; i < num_starts; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return (starts.row(a).transpose() - placed).squaredNorm() < (starts.row(b).transpose() - placed).squaredNorm();
+    });
+    const int batch_size = std::max(1, options_.threads);
+    for (int first = 0; first < num_starts && !out_of_time; first += batch_size) {
+      std::vector<int> batch(order.begin() + first, order.begin() + std::min(num_starts, first + batch_size));
+      parallel_for(static_cast<int>(batch.size()), options_.threads, [&](int t) { assemble_start(batch[t]); });
+      collect(run_chain(batch));
+      starts_run += static_cast<int>(batch.size());
+      bool found = false;
+      for (const Minimum& mn : r.minima) found = found || (mn.holds_object && mn.stability.stable);
+      if (found) break;
+    }
   }
 
-  // Verify each distinct end point at the model as given.
-  std::vector<Result> finals(alive.size());
-  parallel_for(static_cast<int>(alive.size()), options_.threads, [&](int t) {
-    finals[t] = finish_static_result(model_, states[alive[t]], options_, energy_scale, final_stage);
-  });
-
-  Result r;
   std::map<std::string, double> totals;
-  int converged_starts = 0, kept_starts = 0;
-  std::vector<int> minimum_of(alive.size(), -1);
+  int kept_starts = 0;
   for (const StageState& s : states)
     for (const auto& [key, value] : s.statistics) totals[key] += value;
-  for (size_t t = 0; t < alive.size(); ++t) {
-    if (!finals[t].success) continue;
-    converged_starts += states[alive[t]].starts;
-    // Starts that merged only now (e.g. pruned vs continued) are one minimum.
-    int same = -1;
-    for (size_t j = 0; j < r.minima.size(); ++j)
-      if (same_point(r.minima[j].q, finals[t].q, options_.merge_tolerance)) same = static_cast<int>(j);
-    if (same >= 0) {
-      r.minima[same].starts += states[alive[t]].starts;
-      minimum_of[t] = same;
-      continue;
-    }
-    Minimum mn;
-    mn.q = finals[t].q;
-    mn.energy = finals[t].statistics.at("energy");
-    mn.kkt_residual = finals[t].statistics.at("kkt_residual");
-    mn.stability = finals[t].stability;
-    mn.starts = states[alive[t]].starts;
-    mn.grasp = evaluate_grasp(rule_model, kStaticTime, mn.q);
-    mn.hold_force = mn.grasp.hold_force;
-    mn.holds_object = mn.grasp.holds;
-    minimum_of[t] = static_cast<int>(r.minima.size());
-    r.minima.push_back(mn);
-  }
   for (const Minimum& mn : r.minima)
     if (mn.holds_object) kept_starts += mn.starts;
 
@@ -180,7 +235,7 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
 
   if (best >= 0) {
     size_t t = 0;
-    while (minimum_of[t] != best) ++t;
+    while (minimum_of[t] != best) ++t;  // the first end state at the selected minimum
     const std::vector<Minimum> minima = std::move(r.minima);
     r = finals[t];
     r.minima = minima;
@@ -202,9 +257,21 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
     if (!finals.empty()) r.reason += "; first failure: " + finals.front().reason;
     r.stability.verdict = "not evaluated: failed";
   }
+  if (fast && starts_run < num_starts)
+    r.reason += "; fast multistart: " + std::to_string(starts_run) + " of " + std::to_string(num_starts) +
+                " starts run (nearest the placement first), stopped at the first stable grasp";
+  if (out_of_time) {
+    r.status = "time_limit";
+    r.success = false;
+    r.reason = "StaticOptions.max_total_wall_time (" + std::to_string(options_.max_total_wall_time) +
+               " s) reached before every start finished its stages; partial result: " + r.reason;
+  }
   for (const auto& [key, value] : totals) r.statistics[key] = value;
-  r.statistics["starts_tried"] = num_starts;
-  r.statistics["starts_assembled"] = num_starts - assembly_failures;
+  r.statistics["starts_tried"] = starts_run;
+  r.statistics["starts_given"] = num_starts;
+  r.statistics["starts_skipped"] = num_starts - starts_run;
+  r.statistics["starts_assembled"] = starts_run - assembly_failures;
+  r.statistics["fast"] = fast ? 1.0 : 0.0;
   r.statistics["starts_converged"] = converged_starts;
   r.statistics["starts_kept"] = kept_starts;
   r.statistics["starts_pruned"] = pruned;

@@ -28,6 +28,8 @@ void validate(const Model& model, const StaticOptions& o) {
   require(std::isfinite(o.energy_scale), "energy_scale must be finite (<= 0: automatic)");
   require(o.stability_tolerance >= 0.0, "stability_tolerance must be >= 0");
   require(o.threads >= 1, "threads must be >= 1");
+  require(o.max_starts >= 1, "max_starts must be >= 1");
+  require(o.max_total_wall_time > 0.0 && !std::isnan(o.max_total_wall_time), "max_total_wall_time must be > 0");
   require(o.merge_tolerance >= 0.0, "merge_tolerance must be >= 0");
   for (double k : o.stiffness_stages) require(k > 0.0 && std::isfinite(k), "stiffness stages must be > 0");
   std::vector<int> fixed = o.fixed_coordinates;

@@ -46,6 +46,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--models", default="static,dynamic",
                    help="comma-separated model kinds or series (static, dynamic, dynamic_stiff)")
     s.add_argument("--jobs", type=int, default=1, help="cases solved in parallel threads")
+    s.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
+                   help="static multistart: fast (default) or exhaustive (every start, the reference)")
     s.add_argument("--concept", default="exemplary", help="concept file or shipped name (default exemplary)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -54,6 +56,8 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--model", choices=("static", "dynamic"), default="static")
     v.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
     v.add_argument("--json", action="store_true", help="print one JSON object")
+    v.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
+                   help="static multistart: fast (default) or exhaustive (every start, the reference)")
     v.add_argument("--out", help="also draw the equilibrium into this PNG file")
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
@@ -78,7 +82,8 @@ def _cmd_study(args) -> int:
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     concept = load_concept(args.concept)
     try:
-        result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress)
+        result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress,
+                           multistart=args.starts)
     except ValueError as exc:
         raise CliError(str(exc)) from None
     rows = result["rows"]
@@ -103,10 +108,10 @@ def _cmd_solve(args) -> int:
 
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
-    res = solve_static(built) if args.model == "static" else solve_dynamic(built)
+    res = solve_static(built, multistart=args.starts) if args.model == "static" else solve_dynamic(built)
     if args.model == "dynamic" and res.success and not args.no_reference:
         same = concept.with_overrides(contact_stiffness=res.parameters["contact_stiffness"])
-        ref = solve_static(build(same, "static"))
+        ref = solve_static(build(same, "static"), multistart=args.starts)
         flag = compare_with_static(res, ref) if ref.success else "static reference failed: " + ref.status
         if flag:
             res.flags.append(flag)

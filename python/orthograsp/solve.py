@@ -139,8 +139,13 @@ def _stability_dict(s) -> Dict[str, Any]:
             "min_eigenvalue": _num(s.min_eigenvalue), "null_space_dimension": int(s.null_space_dimension)}
 
 
-def static_options(built: Built) -> Any:
+MULTISTART_MODES = ("fast", "exhaustive")  # StaticOptions.multistart: --starts on the command line
+
+
+def static_options(built: Built, multistart: str = "fast") -> Any:
     rc, model = built.rc, built.model
+    if multistart not in MULTISTART_MODES:
+        raise ValueError(f"unknown multistart mode '{multistart}' ({', '.join(MULTISTART_MODES)})")
     k_final = max(c.stiffness for c in rc.contacts.values())
     stages = [float(k) for k in rc.static.continuation if k < k_final]
     fixed = []
@@ -151,6 +156,7 @@ def static_options(built: Built) -> Any:
         "backend": rc.static.backend,
         "stiffness_stages": stages,
         "fixed_coordinates": fixed,
+        "multistart": getattr(_core.MultistartMode, multistart.capitalize()),
     }
     for key in ("tolerance", "kkt_tolerance", "constraint_tolerance"):
         if getattr(rc.static, key) is not None:
@@ -158,9 +164,9 @@ def static_options(built: Built) -> Any:
     return _options("StaticOptions", values)
 
 
-def solve_static(built: Built, starts: Optional[np.ndarray] = None) -> CaseResult:
+def solve_static(built: Built, starts: Optional[np.ndarray] = None, multistart: str = "fast") -> CaseResult:
     rc, model = built.rc, built.model
-    opts = static_options(built)
+    opts = static_options(built, multistart)
     solver = _core.StaticSolver(model, opts)
     starts = np.asarray(rc.static.starts if starts is None else starts, dtype=float).reshape(-1, 2)
     t0 = time.perf_counter()

@@ -185,11 +185,11 @@ def _row_from(case: Case, res: CaseResult) -> Dict[str, str]:
     }
 
 
-def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_lock: threading.Lock) -> Tuple[
-        CaseResult, Optional[CaseResult]]:
+def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_lock: threading.Lock,
+           multistart: str = "fast") -> Tuple[CaseResult, Optional[CaseResult]]:
     concept = _case_concept(base, case)
     if case.series.model == "static":
-        res = solve_static(build(concept, "static"))
+        res = solve_static(build(concept, "static"), multistart=multistart)
         with ref_lock:
             references[(case.values, _fmt(res.parameters.get("contact_stiffness")))] = res
         return res, None
@@ -199,7 +199,7 @@ def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_l
     with ref_lock:
         ref = references.get((case.values, kref))
     if ref is None:
-        ref = solve_static(build(concept, "static"))
+        ref = solve_static(build(concept, "static"), multistart=multistart)
         with ref_lock:
             references.setdefault((case.values, kref), ref)
     if res.success:
@@ -225,8 +225,8 @@ def _case_json(case: Case, res: CaseResult, ref: Optional[CaseResult]) -> Dict:
 
 
 def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Sequence[str]] = None, jobs: int = 1,
-              progress: bool = True, figures: bool = True, on_row: Optional[Callable[[Dict[str, str]], None]] = None
-              ) -> Dict[str, object]:
+              progress: bool = True, figures: bool = True, on_row: Optional[Callable[[Dict[str, str]], None]] = None,
+              multistart: str = "fast") -> Dict[str, object]:
     """Run (or continue) the study into `out`; returns {'rows', 'report', 'new'}."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -274,13 +274,13 @@ def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Seq
 
         if jobs <= 1:
             for case in todo:
-                finish(case, *_solve(base, case, references, ref_lock))
+                finish(case, *_solve(base, case, references, ref_lock, multistart))
         else:
             statics = [c for c in todo if c.series.model == "static"]
             others = [c for c in todo if c.series.model != "static"]
             with ThreadPoolExecutor(max_workers=jobs) as pool:
                 for group in (statics, others):
-                    futures = {pool.submit(_solve, base, c, references, ref_lock): c for c in group}
+                    futures = {pool.submit(_solve, base, c, references, ref_lock, multistart): c for c in group}
                     for f in as_completed(futures):
                         finish(futures[f], *f.result())
     rows = _ordered(read_rows(csv_path), plan)

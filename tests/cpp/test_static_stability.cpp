@@ -185,6 +185,7 @@ TEST_CASE(multistart_merges_into_one_stable_grasp) {
     o.fixed_coordinates = {5};
     o.stiffness_stages = {1e5, 1e7};
     o.threads = threads;
+    o.multistart = MultistartMode::Exhaustive;
     const StaticSolver solver(lever_and_disk(), o);
     Eigen::VectorXd q0(6);
     const double phi = -0.15;
@@ -216,6 +217,16 @@ TEST_CASE(multistart_merges_into_one_stable_grasp) {
     const Result single = solver.solve(q0);
     CHECK(single.success);
     CHECK((single.q - r.q).cwiseAbs().maxCoeff() <= 1e-9);
+    // The fast multistart (Newton stages, stops at the first stable grasp) selects the
+    // same point and says how many starts it did not need.
+    o.multistart = MultistartMode::Fast;
+    const Result fast = StaticSolver(lever_and_disk(), o).solve_multistart(q0, "disk", starts);
+    CHECK(fast.status == "converged");
+    CHECK(fast.grasp.holds);
+    CHECK((fast.q - r.q).cwiseAbs().maxCoeff() <= 1e-9);
+    CHECK(std::abs(fast.grasp.hold_force - r.grasp.hold_force) <= 1e-9 * r.grasp.hold_force);
+    CHECK(fast.statistics.at("starts_tried") + fast.statistics.at("starts_skipped") == 4.0);
+    CHECK(fast.statistics.at("newton_calls") >= 1.0);
   }
 }
 

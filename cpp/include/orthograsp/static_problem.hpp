@@ -102,6 +102,9 @@ struct BackendSettings {
 void install_dense_ipopt_linear_solver();
 
 BackendOutcome solve_with_ipopt(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings);
+// The lean dense Newton (SQP) solver of static_newton.cpp (fast multistart); its
+// multipliers follow Ipopt's convention, so either can warm-start the other.
+BackendOutcome solve_with_newton(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings);
 BackendOutcome solve_with_slsqp(const StaticProblem& problem, const VectorXd& x0, const BackendSettings& settings);
 
 // Our own first-order check at q (SI), multipliers by least squares when none given.
@@ -146,8 +149,10 @@ struct StageState {
 
 // Runs the backend on chain[stage] from s.q; a failed intermediate stage keeps the
 // previous q (the next stage starts from the last good point).
+// newton_first: try solve_with_newton first and fall back to the configured backend when
+// it fails (counted in statistics "newton_fallbacks").
 void run_stage(const Model& model, int stage, bool final_stage, StageState& s, const StaticOptions& options,
-               double energy_scale);
+               double energy_scale, bool newton_first = false);
 
 // Verifies s at the final model and fills status, reason, q, multipliers, contacts,
 // reactions, stability and statistics.

@@ -24,6 +24,12 @@ enum class StaticHessian { Exact, Lbfgs };  // Ipopt only; SLSQP builds its own 
 // thread-safe and far cheaper per call on problems of our size; Mumps, Ipopt's own (calls
 // serialised process-wide: MUMPS is not thread-safe).
 enum class StaticLinearSolver { Dense, Mumps };
+// Multistart: Exhaustive runs every start through every stage with the backend (the
+// reference); Fast (Ipopt backend, exact Hessian) solves each stage with the lean dense
+// Newton solver first (Ipopt when it fails) to full tolerance, so that starts reaching one
+// point merge after every stage, and skips what cannot change the selection (see
+// static_multistart.cpp).
+enum class MultistartMode { Fast, Exhaustive };
 
 struct StaticOptions {
   StaticBackend backend = StaticBackend::Ipopt;
@@ -69,6 +75,9 @@ struct StaticOptions {
   double stability_tolerance = 1e-9;
 
   // Multistart.
+  MultistartMode multistart = MultistartMode::Fast;
+  int max_starts = 10000;            // more rows in `starts` is an error (std::invalid_argument)
+  double max_total_wall_time = 120.0;  // s per solve, all starts and stages: status "time_limit" when hit
   int threads = 1;                   // NB: Ipopt calls with MUMPS are serialised (not thread-safe)
   double merge_tolerance = 1e-6;     // m / rad: two solutions closer than this are one
   bool prune_starts = true;          // stop continuing starts whose object touches nothing
