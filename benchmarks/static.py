@@ -1,118 +1,205 @@
-"""Static solver timings (prints only; nothing here asserts a time).
+"""Static model timings and the fast-vs-exhaustive agreement (prints only; asserts nothing).
 
-* the exemplary hand case (CONCEPT.md §6: its start grid, K_c continuation, object spin
-  fixed) per backend, Ipopt with the exact Hessian and with L-BFGS, and per multistart
-  size (the first k starts of the grid);
-* a small four-bar (9 coordinates) single solve, to show the per-call floor.
+    python benchmarks/static.py [--repeat N] [--quick] [--one]
 
-Run:  ORTHOGRASP_CORE_PATH=build/static/bindings PYTHONPATH=python python3 benchmarks/static.py
-Ipopt's linear solver defaults to our dense Bunch-Kaufman LDL^T ("dense"); "mumps" rows
-show what Debian's MUMPS costs on the same problems. OPENBLAS_NUM_THREADS=1 made little
-difference here (about 5%, within the noise of a shared machine).
+Sections, in one run:
+  1. the 9 study cases: fast (default) vs exhaustive multistart, min / median wall time per
+     case, iterations, backend calls, the ratio;
+  2. cold vs warm: D_obj_mm 55 -> 80 in 0.5 mm steps (L_T = 50): cold fast solves vs
+     StaticSolver.solve_warm from the previous case, and whether they agree;
+  3. threads: the fast and exhaustive multistart with threads = 1 and 2, and the 9-case
+     study solved by 1 and 2 Python threads (cases in parallel);
+  4. load: the 9 fast cases quiet and with one competing busy process that this script
+     starts and stops;
+  5. the 9-case static study (solve.solve_static, the study's call) total solve time;
+  6. agreement (skipped with --quick): fast vs exhaustive on the 27 study cases and the
+     220 random designs of tests/data/static_random_designs.json; every difference is
+     printed with its reason.
+`--one` solves one case once (for `valgrind --tool=callgrind`: instruction counts do not
+depend on the machine's load, wall times do). Run with ORTHOGRASP_CORE_PATH / PYTHONPATH
+as in the README; the times are those of whatever else runs on the machine.
 """
+import argparse
 import os
+import statistics
+import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "python"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 
 import orthograsp as og  # noqa: E402
+import static_agreement as sa  # noqa: E402
+from orthograsp.concepts import build, exemplary  # noqa: E402
+from orthograsp.solve import solve_static, static_options  # noqa: E402
 
-REPEATS = int(os.environ.get("REPEATS", "3"))
-
-# (backend, hessian, Ipopt linear solver)
-VARIANTS = [("ipopt", "exact", "dense"), ("ipopt", "exact", "mumps"), ("ipopt", "lbfgs", "dense"),
-            ("slsqp", "exact", "dense")]
+STUDY = [(lt, d) for lt in (40, 50, 60) for d in (60, 67.5, 75)]
 
 
-def best_of(fn, repeats=REPEATS):
-    best, out = float("inf"), None
-    for _ in range(repeats):
+def case(mode="fast", threads=1, **params):
+    built = build(exemplary(**params), "static")
+    opts = static_options(built, mode)
+    opts.threads = threads
+    starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
+    return og.StaticSolver(built.model, opts), built.q0, starts
+
+
+def timed(fn, repeat):
+    walls, out = [], None
+    for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+        walls.append(time.perf_counter() - t0)
+    return min(walls), statistics.median(walls), out
 
 
-def line(label, wall, r):
-    st = r.statistics
-    calls = st.get("backend_calls", 0.0)
-    per_call = st.get("backend_time", 0.0) / calls * 1e3 if calls else float("nan")
-    iters = st.get("iterations", 0.0)
-    per_iter = st.get("backend_time", 0.0) / iters * 1e3 if iters else float("nan")
-    print(f"{label:34s} {wall * 1e3:9.1f} ms  status={r.status:10s} calls={calls:4.0f} "
-          f"iter={iters:5.0f} f-evals={st.get('objective_evaluations', 0):6.0f} "
-          f"h-evals={st.get('hessian_evaluations', 0):5.0f}  {per_call:6.2f} ms/call {per_iter:6.3f} ms/iter  "
-          f"kept={st.get('starts_kept', float('nan')):3.0f} minima={st.get('distinct_minima', float('nan')):3.0f}")
+def study_table(repeat):
+    print(f"\n== 1. study cases: fast vs exhaustive multistart (one thread, {repeat} runs each)")
+    print(f"{'L_T':>4} {'D':>5} | {'fast min':>8} {'med':>7} {'iter':>5} {'calls':>5} {'starts':>6} | "
+          f"{'exh. min':>8} {'med':>7} {'iter':>5} {'calls':>5} | {'ratio':>6}  same grasp")
+    fast_all, exh_all = [], []
+    for lt, d in STUDY:
+        fs, q0, st = case("fast", L_T_mm=lt, D_obj_mm=d)
+        es, _, _ = case("exhaustive", L_T_mm=lt, D_obj_mm=d)
+        fmin, fmed, fr = timed(lambda: fs.solve_multistart(q0, st), repeat)
+        emin, emed, er = timed(lambda: es.solve_multistart(q0, st), max(1, repeat // 2))
+        fast_all.append(fmin)
+        exh_all.append(emin)
+        why = sa.compare(sa.summary(fr), sa.summary(er))
+        f, e = fr.statistics, er.statistics
+        print(f"{lt:>4} {d:>5} | {fmin * 1e3:>6.1f}ms {fmed * 1e3:>5.1f}ms {f['iterations']:>5.0f} "
+              f"{f['backend_calls']:>5.0f} {f['starts_tried']:>6.0f} | {emin * 1e3:>6.0f}ms {emed * 1e3:>5.0f}ms "
+              f"{e['iterations']:>5.0f} {e['backend_calls']:>5.0f} | {emin / fmin:>6.1f}  {why or 'yes'}")
+    print(f"per case: fast {statistics.median(fast_all) * 1e3:.1f} ms median, {max(fast_all) * 1e3:.1f} ms max; "
+          f"exhaustive {statistics.median(exh_all) * 1e3:.0f} ms median; "
+          f"ratio {statistics.median(exh_all) / statistics.median(fast_all):.0f}x")
+    return fast_all
 
 
-def hand_case():
-    from orthograsp import solve
-    from orthograsp.concepts import build, exemplary
-
-    built = build(exemplary(), "static")
-    opts = solve.static_options(built)
-    starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
-    m = built.model
-    print(f"hand case: {m.num_coordinates} coordinates, {m.num_constraints} equalities, "
-          f"{len(m.inequality_names)} inequalities, {len(m.contact_names)} contacts, {len(starts)} starts, "
-          f"stages {list(opts.stiffness_stages)} + model")
-    for backend, hessian, linear_solver in VARIANTS:
-        opts.backend, opts.hessian, opts.linear_solver = backend, hessian, linear_solver
-        solver = og.StaticSolver(m, opts)
-        for k in (1, 6, 14, len(starts)):
-            wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts[:k]))
-            line(f"{backend}/{hessian}/{linear_solver} starts={k}", wall, r)
-    opts.backend, opts.hessian, opts.linear_solver = "ipopt", "exact", "dense"
-    # Continuation settings, all starts: warm-started stages and a loose intermediate
-    # tolerance (defaults) against cold, tight stages; a shorter stage schedule.
-    for label, warm, stage_tol, stages in (("cold, tight stages", False, 0.0, None),
-                                           ("warm, stage_tolerance 1e-6", True, 1e-6, None),
-                                           ("warm, stages 1e5,1e7", True, 1e-6, [1e5, 1e7])):
-        o = solve.static_options(built)
-        o.warm_start, o.stage_tolerance = warm, stage_tol
-        if stages is not None:
-            o.stiffness_stages = stages
-        solver = og.StaticSolver(m, o)
-        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
-        line(f"ipopt {label}", wall, r)
-    for threads in (1, 2):
-        opts.threads = threads
-        solver = og.StaticSolver(m, opts)
-        wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
-        line(f"ipopt/exact/dense threads={threads}", wall, r)
-    opts.threads = 1
-    case = solve.solve_static(built)
-    print(f"solve.solve_static (the study's call): {case.solve_time_s * 1e3:.1f} ms "
-          f"status={case.status} F_hold={getattr(case.metrics, 'F_hold_N', float('nan')):.4f} N")
-    opts.stiffness_stages = []
-    solver = og.StaticSolver(m, opts)
-    wall, r = best_of(lambda: solver.solve_multistart(built.q0, built.rc.metrics.object, starts))
-    line("ipopt/exact no continuation", wall, r)
+def warm_sweep():
+    print("\n== 2. cold vs warm: D_obj_mm 55 -> 80 in 0.5 mm steps, L_T = 50 mm")
+    cold_t, warm_t, outcomes, disagree = [], [], {}, []
+    previous = None
+    for d in np.arange(55.0, 80.001, 0.5):
+        solver, q0, starts = case("fast", D_obj_mm=float(d))
+        t0 = time.perf_counter()
+        cold = solver.solve_multistart(q0, starts)
+        cold_t.append(time.perf_counter() - t0)
+        if previous is not None:
+            t0 = time.perf_counter()
+            warm = solver.solve_warm(previous, q0=q0, starts=starts)
+            warm_t.append(time.perf_counter() - t0)
+            outcomes[warm.warm_start.name] = outcomes.get(warm.warm_start.name, 0) + 1
+            why = sa.compare(sa.summary(warm), sa.summary(cold))
+            if why:
+                disagree.append(f"D = {d:g}: {why}")
+            previous = warm
+        else:
+            previous = cold
+    print(f"cold: median {statistics.median(cold_t) * 1e3:.2f} ms, max {max(cold_t) * 1e3:.2f} ms per case; "
+          f"warm: median {statistics.median(warm_t) * 1e3:.2f} ms, max {max(warm_t) * 1e3:.2f} ms "
+          f"(ratio {statistics.median(cold_t) / statistics.median(warm_t):.1f}x); outcomes {outcomes}")
+    print("warm == cold on every case" if not disagree else "warm differs from cold:\n  " + "\n  ".join(disagree))
 
 
-def four_bar_case():
-    from conftest import four_bar_guess, four_bar_spec
+def threads_table(repeat):
+    print("\n== 3. threads")
+    for mode in ("fast", "exhaustive"):
+        row = []
+        for threads in (1, 2):
+            solver, q0, starts = case(mode, threads=threads)
+            tmin, tmed, _ = timed(lambda: solver.solve_multistart(q0, starts), repeat if mode == "fast" else 1)
+            row.append(tmin)
+            print(f"{mode:>10} multistart, threads={threads}: {tmin * 1e3:8.1f} ms (median {tmed * 1e3:.1f})")
+        print(f"{mode:>10} speed-up with 2 threads: {row[0] / row[1]:.2f}x")
+    builts = [build(exemplary(L_T_mm=lt, D_obj_mm=d), "static") for lt, d in STUDY]
+    for jobs in (1, 2):
+        t0 = time.perf_counter()
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            list(pool.map(solve_static, builts))
+        print(f"9-case static study with {jobs} Python thread(s) (cases in parallel): "
+              f"{(time.perf_counter() - t0) * 1e3:.1f} ms wall")
 
-    s = four_bar_spec()
-    s.add_joint_spring("rocker_spring", "D", 0.5, rest=1.3)
-    s.add_constant_torque("input", "crank", 0.02)
-    model = og.Model(s)
-    q0 = four_bar_guess(model, 0.8)
-    print("four-bar: 9 coordinates, 8 equalities, single solve")
-    for backend, hessian, linear_solver in VARIANTS:
-        o = og.StaticOptions()
-        o.backend, o.hessian, o.linear_solver = backend, hessian, linear_solver
-        solver = og.StaticSolver(model, o)
-        wall, r = best_of(lambda: solver.solve(q0), repeats=10)
-        line(f"{backend}/{hessian}/{linear_solver}", wall, r)
+
+def load_table(repeat):
+    print("\n== 4. quiet vs one competing busy process (started and stopped here)")
+
+    def nine():
+        walls = []
+        for lt, d in STUDY:
+            solver, q0, starts = case("fast", L_T_mm=lt, D_obj_mm=d)
+            walls.append(timed(lambda: solver.solve_multistart(q0, starts), repeat)[0])
+        return statistics.median(walls)
+
+    quiet = nine()
+    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.5)
+        loaded = nine()
+    finally:
+        busy.kill()
+        busy.wait()
+    print(f"fast, median of the 9 cases: {quiet * 1e3:.1f} ms 'quiet', {loaded * 1e3:.1f} ms with a busy process "
+          f"(ratio {loaded / quiet:.2f}); the machine's other users were there in both")
+
+
+def study_time():
+    print("\n== 5. the 9-case static study (solve.solve_static, one thread)")
+    for mode in ("fast", "exhaustive"):
+        total = 0.0
+        for lt, d in STUDY:
+            total += solve_static(build(exemplary(L_T_mm=lt, D_obj_mm=d), "static"), multistart=mode).solve_time_s
+        print(f"{mode:>10}: {total:.3f} s solve time for the 9 cases ({total / 9 * 1e3:.1f} ms per case)")
+
+
+def agreement():
+    print("\n== 6. agreement: fast vs exhaustive selection, 27 study cases + 220 random designs")
+    designs = [("study", d) for d in sa.study_designs()] + [("random", d) for d in sa.random_designs()]
+    agree, two_grasps, other, fast_t = 0, [], [], []
+    for kind, d in designs:
+        f = sa.summary(sa.solve(d, "fast"))
+        e = sa.summary(sa.solve(d, "exhaustive", threads=2))
+        fast_t.append(f["wall_time_s"])
+        why = sa.compare(f, e)
+        if why is None:
+            agree += 1
+        elif e["stable_holding_minima"] > 1:
+            two_grasps.append(f"{kind} {d}: {why}")
+        else:
+            other.append(f"{kind} {d}: {why}")
+    n = len(designs)
+    print(f"same selection: {agree} of {n}; exhaustive with two stable grasps, chosen by round-off: "
+          f"{len(two_grasps)}; other differences: {len(other)}")
+    for line in two_grasps + other:
+        print("  " + line)
+    print(f"fast wall time over these designs: median {statistics.median(fast_t) * 1e3:.1f} ms, "
+          f"max {max(fast_t) * 1e3:.0f} ms (designs that hold nothing run every start)")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=int(os.environ.get("REPEATS", "5")))
+    ap.add_argument("--quick", action="store_true", help="skip the 247-design agreement section")
+    ap.add_argument("--one", action="store_true", help="one fast case once (for callgrind)")
+    args = ap.parse_args(argv)
+    if args.one:
+        solver, q0, starts = case("fast")
+        r = solver.solve_multistart(q0, starts)
+        print(r.status, r.grasp.hold_force, r.statistics["iterations"])
+        return
+    print(f"load average at start: {os.getloadavg()}")
+    study_table(args.repeat)
+    warm_sweep()
+    threads_table(args.repeat)
+    load_table(args.repeat)
+    study_time()
+    if not args.quick:
+        agreement()
 
 
 if __name__ == "__main__":
-    four_bar_case()
-    try:
-        hand_case()
-    except ImportError as e:  # the concept builder is another issue's work
-        print(f"hand case skipped: {e}")
+    main()

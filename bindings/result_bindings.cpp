@@ -62,6 +62,10 @@ void bind_result(py::module_& m) {
       .def_readonly("starts", &Minimum::starts)
       .def_readonly("hold_force", &Minimum::hold_force)
       .def_readonly("grasp", &Minimum::grasp, "GraspEvaluation at q");
+  py::enum_<WarmStartOutcome>(m, "WarmStartOutcome", "How a static solve used a neighbouring design's solution.")
+      .value("NotUsed", WarmStartOutcome::NotUsed)
+      .value("Continued", WarmStartOutcome::Continued)
+      .value("FellBack", WarmStartOutcome::FellBack);
   py::class_<Result>(m, "Result", "What a solver returns (static and dynamic alike).")
       .def_readonly("status", &Result::status)
       .def_readonly("success", &Result::success)
@@ -79,6 +83,9 @@ void bind_result(py::module_& m) {
       .def_readonly("stability", &Result::stability)
       .def_readonly("minima", &Result::minima)
       .def_readonly("grasp", &Result::grasp, "GraspEvaluation at q (verdict NoObjectDeclared without a rule)")
+      .def_readonly("warm_start", &Result::warm_start, "WarmStartOutcome (static)")
+      .def_readonly("multistart_q0", &Result::multistart_q0, "q0 of the static multistart (for a warm fallback)")
+      .def_readonly("multistart_starts", &Result::multistart_starts, "(k, 2) starts of the static multistart")
       .def("__repr__", [](const Result& r) {
         return "<Result " + r.status + ": " + r.reason + ">";
       });

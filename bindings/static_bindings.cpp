@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 
 #include "bindings.hpp"
@@ -99,6 +100,17 @@ void bind_static(py::module_& m) {
            py::arg("q0"), py::arg("object_body"), py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
            "Starts with the object's centre of mass at each row (x, y) of starts; every distinct minimum in "
            "Result.minima, the selected grasp in Result.q.");
+  m.attr("StaticSolver").cast<py::class_<StaticSolver>>().def(
+      "solve_warm",
+      [](const StaticSolver& s, const Result& previous, std::optional<Eigen::VectorXd> q_hint,
+         std::optional<Eigen::VectorXd> q0, std::optional<Eigen::MatrixXd> starts) {
+        py::gil_scoped_release release;
+        return s.solve_warm(previous, q_hint.value_or(Eigen::VectorXd()), q0.value_or(Eigen::VectorXd()),
+                            starts.value_or(Eigen::MatrixXd()));
+      },
+      py::arg("previous"), py::arg("q_hint") = py::none(), py::arg("q0") = py::none(), py::arg("starts") = py::none(),
+      "Continuation from a neighbouring design's Result (or q_hint); Result.warm_start says whether it was "
+      "Continued or FellBack to the full multistart (from q0/starts, else previous.multistart_q0/_starts).");
   m.def("grid_starts", &grid_starts, py::arg("x_min"), py::arg("x_max"), py::arg("y_min"), py::arg("y_max"),
         py::arg("spacing"), "A square grid of (x, y) start positions, (k, 2).");
 }

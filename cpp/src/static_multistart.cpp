@@ -277,6 +277,8 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
   r.statistics["starts_pruned"] = pruned;
   r.statistics["distinct_minima"] = static_cast<double>(r.minima.size());
   r.statistics["stages"] = static_cast<double>(chain_.size());
+  r.multistart_q0 = q0;
+  r.multistart_starts = starts;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.statistics["wall_time"] = r.wall_time;
   return r;

@@ -58,6 +58,9 @@ struct Minimum {
   GraspEvaluation grasp;    // the model's grasp rule at q
 };
 
+// How a static solve used a neighbouring design's solution (StaticSolver::solve_warm).
+enum class WarmStartOutcome { NotUsed, Continued, FellBack };
+
 struct Result {
   std::string status;  // "converged", "settled", "not_settled", "failed", ...
   bool success = false;
@@ -73,6 +76,11 @@ struct Result {
   Stability stability;              // static
   std::vector<Minimum> minima;      // static multistart
   GraspEvaluation grasp;            // the model's grasp rule at q (NoObjectDeclared without one)
+  WarmStartOutcome warm_start = WarmStartOutcome::NotUsed;  // static
+  // The inputs of a static multistart (q0 and the (k, 2) starts), kept so that a warm
+  // solve can fall back to the same multistart.
+  Eigen::VectorXd multistart_q0;
+  Eigen::MatrixXd multistart_starts;
 };
 
 // Joint reactions for all joints from multipliers lambda (kernel's joint_reaction).

@@ -110,6 +110,17 @@ class StaticSolver {
   // model declares no object body.
   Result solve_multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) const;
 
+  // Continuation from a neighbouring design's solution (`previous`, e.g. the last case of
+  // a sweep; or q_hint when given): the point is assembled on this model and solved with
+  // the Newton stage solver (at the model as given, then through the stiffness stages if
+  // that fails). It is kept (warm_start Continued) when it converges, is stable, holds the
+  // object by the grasp rule and the same contacts touch as in `previous`; otherwise the
+  // grasp changed character and the full multistart runs (FellBack) from q0 / starts, or,
+  // when these are empty, from previous.multistart_q0 (assembled here) and
+  // previous.multistart_starts. Throws std::invalid_argument when neither is available.
+  Result solve_warm(const Result& previous, const Eigen::VectorXd& q_hint = Eigen::VectorXd(),
+                    const Eigen::VectorXd& q0 = Eigen::VectorXd(), const Eigen::MatrixXd& starts = Eigen::MatrixXd()) const;
+
   // Older form naming the object: it must be the rule's object body; on a model without
   // a rule, the default GraspRule on that body (no required groups) is used.
   Result solve_multistart(const Eigen::VectorXd& q0, const std::string& object_body,

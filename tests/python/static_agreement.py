@@ -1,0 +1,75 @@
+"""Fast vs exhaustive static multistart on one design: the selected grasp compared.
+
+Shared by tests/python/test_static_agreement.py and benchmarks/static.py. Agreement: the
+same status, the same touching contacts and F_hold within 1e-6 relative.
+"""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from orthograsp import _core
+from orthograsp.concepts import build, exemplary
+from orthograsp.solve import static_options
+
+DESIGNS_FILE = Path(__file__).resolve().parents[1] / "data" / "static_random_designs.json"
+F_HOLD_RTOL = 1e-6
+
+
+def random_designs():
+    return json.loads(DESIGNS_FILE.read_text())["designs"]
+
+
+def study_designs():
+    """The paper's 3x3 designs at the contact stiffnesses of the study's series."""
+    return [{"L_T_mm": lt, "D_obj_mm": d, "contact_stiffness": k}
+            for k in (1e9, 1e7, 1e5) for lt in (40, 50, 60) for d in (60, 67.5, 75)]
+
+
+def solve(design, mode, threads=1):
+    built = build(exemplary(**design), "static")
+    opts = static_options(built, mode)
+    opts.threads = threads
+    solver = _core.StaticSolver(built.model, opts)
+    starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
+    return solver.solve_multistart(built.q0, starts)
+
+
+def summary(res):
+    st = res.statistics
+    return {"status": res.status, "touching": sorted(res.grasp.touching), "F_hold_N": float(res.grasp.hold_force),
+            "wall_time_s": float(res.wall_time), "iterations": float(st.get("iterations", 0.0)),
+            "backend_calls": float(st.get("backend_calls", 0.0)), "starts_tried": float(st.get("starts_tried", 0.0)),
+            "newton_fallbacks": float(st.get("newton_fallbacks", 0.0)),
+            "holding_minima": sum(1 for m in res.minima if m.holds_object),
+            "stable_holding_minima": sum(1 for m in res.minima if m.holds_object and m.stability.stable),
+            "stable_holding": [[sorted(m.grasp.touching), float(m.kkt_residual)] for m in res.minima
+                               if m.holds_object and m.stability.stable]}
+
+
+def compare(fast, exhaustive):
+    """None when the two selections agree, else why not (for the benchmark's report)."""
+    if fast["status"] != exhaustive["status"]:
+        return f"status {fast['status']} (fast) vs {exhaustive['status']} (exhaustive)"
+    if exhaustive["status"] != "converged":
+        return None  # both found no grasp: the point reported then is not a grasp, nothing to compare
+    if fast["touching"] != exhaustive["touching"]:
+        why = f"touching {'+'.join(fast['touching'])} (fast) vs {'+'.join(exhaustive['touching'])} (exhaustive)"
+        if exhaustive["stable_holding_minima"] > 1:
+            kkt = ", ".join(f"{'+'.join(t)}: {k:.1e}" for t, k in exhaustive["stable_holding"])
+            found = fast["touching"] in [t for t, _ in exhaustive["stable_holding"]]
+            why += (f"; the exhaustive path found {exhaustive['stable_holding_minima']} stable holding minima "
+                    f"(KKT residuals {kkt}) and chose by the lowest KKT residual, i.e. by round-off; the fast "
+                    f"selection is {'one of them' if found else 'NOT one of them'}")
+        return why
+    ref = exhaustive["F_hold_N"]
+    if ref > 0 or fast["F_hold_N"] > 0:
+        rel = abs(fast["F_hold_N"] - ref) / max(abs(ref), 1e-300)
+        if not rel <= F_HOLD_RTOL:
+            return f"F_hold {fast['F_hold_N']:.9g} (fast) vs {ref:.9g} N (exhaustive): {rel:.2e} relative"
+    return None
+
+
+def is_finite(x):
+    return isinstance(x, float) and math.isfinite(x)
