@@ -35,15 +35,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python")
 import orthograsp as og  # noqa: E402
 import static_agreement as sa  # noqa: E402
 from orthograsp.concepts import build, exemplary  # noqa: E402
-from orthograsp.solve import solve_static, static_options  # noqa: E402
+from orthograsp.engine import evaluate, static_options  # noqa: E402
 
 STUDY = [(lt, d) for lt in (40, 50, 60) for d in (60, 67.5, 75)]
 
 
 def case(mode="fast", threads=1, **params):
     built = build(exemplary(**params), "static")
-    opts = static_options(built, mode)
-    opts.threads = threads
+    opts = static_options(built, {"multistart": getattr(og.MultistartMode, mode.capitalize()), "threads": threads})
     starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
     return og.StaticSolver(built.model, opts), built.q0, starts
 
@@ -120,7 +119,7 @@ def threads_table(repeat):
     for jobs in (1, 2):
         t0 = time.perf_counter()
         with ThreadPoolExecutor(max_workers=jobs) as pool:
-            list(pool.map(solve_static, builts))
+            list(pool.map(evaluate, builts))
         print(f"9-case static study with {jobs} Python thread(s) (cases in parallel): "
               f"{(time.perf_counter() - t0) * 1e3:.1f} ms wall")
 
@@ -148,11 +147,12 @@ def load_table(repeat):
 
 
 def study_time():
-    print("\n== 5. the 9-case static study (solve.solve_static, one thread)")
+    print("\n== 5. the 9-case static study (engine.evaluate, the study's call; one thread)")
     for mode in ("fast", "exhaustive"):
         total = 0.0
+        option = {"multistart": getattr(og.MultistartMode, mode.capitalize())}
         for lt, d in STUDY:
-            total += solve_static(build(exemplary(L_T_mm=lt, D_obj_mm=d), "static"), multistart=mode).solve_time_s
+            total += evaluate(build(exemplary(L_T_mm=lt, D_obj_mm=d), "static"), static_options=option).solve_time_s
         print(f"{mode:>10}: {total:.3f} s solve time for the 9 cases ({total / 9 * 1e3:.1f} ms per case)")
 
 

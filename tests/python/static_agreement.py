@@ -11,7 +11,7 @@ import numpy as np
 
 from orthograsp import _core
 from orthograsp.concepts import build, exemplary
-from orthograsp.solve import static_options
+from orthograsp.engine import static_options
 
 DESIGNS_FILE = Path(__file__).resolve().parents[1] / "data" / "static_random_designs.json"
 F_HOLD_RTOL = 1e-6
@@ -29,8 +29,7 @@ def study_designs():
 
 def solve(design, mode, threads=1):
     built = build(exemplary(**design), "static")
-    opts = static_options(built, mode)
-    opts.threads = threads
+    opts = static_options(built, {"multistart": getattr(_core.MultistartMode, mode.capitalize()), "threads": threads})
     solver = _core.StaticSolver(built.model, opts)
     starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
     return solver.solve_multistart(built.q0, starts)

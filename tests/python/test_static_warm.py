@@ -6,7 +6,7 @@ import pytest
 
 import orthograsp as og
 from orthograsp.concepts import build, exemplary
-from orthograsp.solve import static_options
+from orthograsp.engine import static_options
 
 
 def _solver(**params):
