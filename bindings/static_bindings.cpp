@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 
 #include "bindings.hpp"
@@ -35,6 +36,9 @@ StaticLinearSolver parse_linear_solver(const std::string& name) {
 }  // namespace
 
 void bind_static(py::module_& m) {
+  py::enum_<MultistartMode>(m, "MultistartMode", "Static multistart: Fast (default) or Exhaustive (the reference).")
+      .value("Fast", MultistartMode::Fast)
+      .value("Exhaustive", MultistartMode::Exhaustive);
   py::class_<StaticOptions>(m, "StaticOptions", "Options of the static model (see static_solver.hpp).")
       .def(py::init<>())
       .def_property(
@@ -64,6 +68,10 @@ void bind_static(py::module_& m) {
                      "Ipopt: start each continuation stage from the previous stage's multipliers")
       .def_readwrite("fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
       .def_readwrite("stability_tolerance", &StaticOptions::stability_tolerance)
+      .def_readwrite("multistart", &StaticOptions::multistart, "MultistartMode.Fast or MultistartMode.Exhaustive")
+      .def_readwrite("max_starts", &StaticOptions::max_starts, "more starts raise ValueError")
+      .def_readwrite("max_total_wall_time", &StaticOptions::max_total_wall_time,
+                     "s per solve (all starts and stages); status 'time_limit' when reached")
       .def_readwrite("threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
       .def_readwrite("merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
       .def_readwrite("prune_starts", &StaticOptions::prune_starts)
@@ -92,6 +100,17 @@ void bind_static(py::module_& m) {
            py::arg("q0"), py::arg("object_body"), py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
            "Starts with the object's centre of mass at each row (x, y) of starts; every distinct minimum in "
            "Result.minima, the selected grasp in Result.q.");
+  m.attr("StaticSolver").cast<py::class_<StaticSolver>>().def(
+      "solve_warm",
+      [](const StaticSolver& s, const Result& previous, std::optional<Eigen::VectorXd> q_hint,
+         std::optional<Eigen::VectorXd> q0, std::optional<Eigen::MatrixXd> starts) {
+        py::gil_scoped_release release;
+        return s.solve_warm(previous, q_hint.value_or(Eigen::VectorXd()), q0.value_or(Eigen::VectorXd()),
+                            starts.value_or(Eigen::MatrixXd()));
+      },
+      py::arg("previous"), py::arg("q_hint") = py::none(), py::arg("q0") = py::none(), py::arg("starts") = py::none(),
+      "Continuation from a neighbouring design's Result (or q_hint); Result.warm_start says whether it was "
+      "Continued or FellBack to the full multistart (from q0/starts, else previous.multistart_q0/_starts).");
   m.def("grid_starts", &grid_starts, py::arg("x_min"), py::arg("x_max"), py::arg("y_min"), py::arg("y_max"),
         py::arg("spacing"), "A square grid of (x, y) start positions, (k, 2).");
 }

@@ -45,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--models", default="static,dynamic",
                    help="comma-separated model kinds or series (static, dynamic, dynamic_stiff)")
     s.add_argument("--jobs", type=int, default=1, help="cases solved in parallel threads")
+    s.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
+                   help="static multistart: fast (default) or exhaustive (every start; the reference)")
     s.add_argument("--concept", default="exemplary", help="concept file or shipped name (default exemplary)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -53,6 +55,8 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--model", choices=("static", "dynamic"), default="static")
     v.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
     v.add_argument("--json", action="store_true", help="print one JSON object")
+    v.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
+                   help="static multistart: fast (default) or exhaustive (every start; the reference)")
     v.add_argument("--out", help="also draw the equilibrium into this PNG file")
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
@@ -124,7 +128,7 @@ def _cmd_study(args) -> int:
     _use_agg()
     try:
         result = run_study(Path(args.out), concept, models=models, jobs=args.jobs, progress=not args.no_progress,
-                           application=application)
+                           application=application, static_options=_multistart_option(args.starts))
     except ValueError as exc:
         raise CliError(str(exc)) from None
     rows = result["rows"]
@@ -144,6 +148,12 @@ def _cmd_study(args) -> int:
     return 0
 
 
+def _multistart_option(starts: str):
+    """--starts: the StaticOptions override for the static multistart mode."""
+    from . import _core
+    return {"multistart": _core.MultistartMode.Exhaustive} if starts == "exhaustive" else None
+
+
 def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
     from .engine import compare_with_static, evaluate, static_reference
@@ -151,7 +161,8 @@ def _cmd_solve(args) -> int:
     if args.out:
         _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
-    res = evaluate(build(concept, args.model), args.model)
+    res = evaluate(build(concept, args.model), args.model,
+                   static_options=_multistart_option(args.starts) if args.model == "static" else None)
     if args.model == "dynamic" and res.success and not args.no_reference:
         flag = compare_with_static(res, static_reference(concept, res))
         if flag is not None:

@@ -273,7 +273,7 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
     t0 = time.perf_counter()
     warm_start = ""
     if warm is not None and warm.raw is not None and hasattr(solver, "solve_warm"):
-        res = solver.solve_warm(warm.raw)
+        res = solver.solve_warm(warm.raw, q0=built.q0, starts=starts)
         warm_start = getattr(getattr(res, "warm_start", None), "name", "Continued")
     else:
         warm_start = "unavailable" if warm is not None else ""  # the full multistart ran instead

@@ -188,10 +188,11 @@ def _reference_key(parameters: Mapping[str, float]) -> Tuple:
     return tuple(sorted(parameters.items()))
 
 
-def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_lock: threading.Lock
-           ) -> Tuple[CaseResult, Optional[CaseResult]]:
+def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_lock: threading.Lock,
+           static_options: Optional[Mapping] = None) -> Tuple[CaseResult, Optional[CaseResult]]:
     concept = base.with_overrides(case.overrides, validate=False)  # resolved once, by evaluate
-    res = evaluate(concept, case.series.model)
+    static = case.series.model == "static"
+    res = evaluate(concept, case.series.model, static_options=static_options if static else None)
     key = _reference_key(res.parameters)
     if case.series.model == "static":
         with ref_lock:
@@ -201,7 +202,7 @@ def _solve(base: Concept, case: Case, references: Dict[Tuple, CaseResult], ref_l
     with ref_lock:
         ref = references.get(key)
     if ref is None:
-        ref = evaluate(concept.with_overrides(res.parameters, validate=False), "static")
+        ref = evaluate(concept.with_overrides(res.parameters, validate=False), "static", static_options=static_options)
         with ref_lock:
             references.setdefault(key, ref)
     flag = compare_with_static(res, ref)
@@ -222,8 +223,8 @@ def _case_json(case: Case, res: CaseResult, ref: Optional[CaseResult]) -> Dict:
 
 def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Sequence[str]] = None, jobs: int = 1,
               progress: bool = True, figures: bool = True, on_row: Optional[Callable[[Dict[str, str]], None]] = None,
-              application: Optional[StudyApplication] = None, grid: Optional[Mapping[str, Sequence[float]]] = None
-              ) -> Dict[str, object]:
+              application: Optional[StudyApplication] = None, grid: Optional[Mapping[str, Sequence[float]]] = None,
+              static_options: Optional[Mapping] = None) -> Dict[str, object]:
     """Run (or continue) the study into `out`; returns {'rows', 'report', 'new', 'columns'}."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -265,13 +266,13 @@ def run_study(out: Path, concept: Optional[Concept] = None, models: Optional[Seq
         try:
             if jobs <= 1:
                 for case in todo:
-                    finish(case, *_solve(base, case, references, ref_lock))
+                    finish(case, *_solve(base, case, references, ref_lock, static_options))
             else:
                 statics = [c for c in todo if c.series.model == "static"]
                 others = [c for c in todo if c.series.model != "static"]
                 with ThreadPoolExecutor(max_workers=jobs) as pool:
                     for group in (statics, others):
-                        futures = {pool.submit(_solve, base, c, references, ref_lock): c for c in group}
+                        futures = {pool.submit(_solve, base, c, references, ref_lock, static_options): c for c in group}
                         for f in as_completed(futures):
                             finish(futures[f], *f.result())
         finally:
