@@ -384,17 +384,6 @@ void bind_model(py::module_& m) {
           },
           py::arg("name"), py::arg("contact"), py::arg("lower") = 0.0, py::arg("upper") = kInf,
           "Static inequality on a contact pair's gap (non-penetration when lower = 0).")
-      .def(
-          "add_parameter",
-          [](ModelSpec& s, const std::string& name, double value, const std::vector<std::pair<std::string, double>>& targets) {
-            ParameterSpec p;
-            p.name = name;
-            p.value = value;
-            for (const auto& [path, scale] : targets) p.targets.push_back(ParameterTarget{path, scale});
-            s.parameters.push_back(p);
-          },
-          py::arg("name"), py::arg("value"), py::arg("targets"),
-          "A named scalar; each target is ('collection:element.field', scale), e.g. ('contact:palm.stiffness', 1).")
       .def("__repr__", [](const ModelSpec& s) {
         return "<ModelSpec '" + s.name + "': " + std::to_string(s.bodies.size()) + " bodies, " +
                std::to_string(s.joints.size()) + " joints, " + std::to_string(s.forces.size()) + " forces, " +
@@ -403,8 +392,6 @@ void bind_model(py::module_& m) {
 
   py::class_<Model>(m, "Model", "A validated, immutable model. Build it from a ModelSpec.")
       .def(py::init<ModelSpec>(), py::arg("spec"))
-      .def("with_parameters", &Model::with_parameters, py::arg("values"),
-           "A copy with named parameters changed (re-validated).")
       .def_property_readonly("name", &Model::name)
       .def_property_readonly("spec", &Model::spec, "A copy of the editable description.")
       .def_property_readonly("num_bodies", &Model::num_bodies, "Including ground.")
@@ -422,12 +409,6 @@ void bind_model(py::module_& m) {
                                for (size_t k = 0; k < md.inequalities().size(); ++k)
                                  b.row(k) << md.inequalities()[k].lower, md.inequalities()[k].upper;
                                return b;
-                             })
-      .def_property_readonly("parameters",
-                             [](const Model& md) {
-                               std::map<std::string, double> r;
-                               for (const auto& p : md.spec().parameters) r[p.name] = p.value;
-                               return r;
                              })
       .def("body_index", &Model::body_index, py::arg("name"))
       .def("point_index",
@@ -529,7 +510,6 @@ void bind_model(py::module_& m) {
            },
            py::arg("name"), "Shape geometry in its body's frame.")
       .def_property_readonly("shape_names", [](const Model& md) { return names_of(md.shapes()); })
-      .def("parameter", &Model::parameter, py::arg("name"))
       .def_property_readonly("switching_times", &Model::switching_times)
       .def("__repr__", [](const Model& md) {
         return "<Model '" + md.name() + "': " + std::to_string(md.num_bodies() - 1) + " bodies, " +

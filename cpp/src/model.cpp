@@ -98,11 +98,6 @@ int Model::joint_index(const std::string& name) const { return find_named(joints
 int Model::force_index(const std::string& name) const { return find_named(forces_, name, "force element"); }
 int Model::shape_index(const std::string& name) const { return find_named(shapes_, name, "shape"); }
 int Model::contact_index(const std::string& name) const { return find_named(contacts_, name, "contact pair"); }
-double Model::parameter(const std::string& name) const {
-  for (const auto& p : spec_.parameters)
-    if (p.name == name) return p.value;
-  throw ModelError("unknown parameter '" + name + "'");
-}
 
 std::vector<double> Model::switching_times() const {
   std::vector<double> times;
@@ -115,25 +110,6 @@ std::vector<double> Model::switching_times() const {
 }
 
 Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
-  // Parameters first: they set fields that the checks below then validate.
-  {
-    std::set<std::string> seen;
-    for (const auto& p : spec_.parameters) {
-      const std::string what = "parameter '" + p.name + "'";
-      if (p.name.empty()) fail("parameter", "empty name");
-      if (!seen.insert(p.name).second) fail(what, "name used twice");
-      require_finite(what, "value", p.value);
-      for (const auto& t : p.targets) {
-        require_finite(what, "scale of target '" + t.path + "'", t.scale);
-        try {
-          apply_parameter_target(spec_, t.path, p.value * t.scale);
-        } catch (const ModelError& e) {
-          fail(what, e.what());
-        }
-      }
-    }
-  }
-
   // ---- bodies --------------------------------------------------------------
   bodies_.push_back(Body{"ground", 0.0, 0.0, Eigen::Vector2d::Zero(), -1});
   for (const auto& b : spec_.bodies) {
@@ -398,111 +374,6 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
       point_of(what, in.p3, r.body[2], r.p[2]);
     }
     inequalities_.push_back(r);
-  }
-}
-
-Model Model::with_parameters(const std::map<std::string, double>& values) const {
-  ModelSpec spec = spec_;
-  for (const auto& [name, value] : values) {
-    bool found = false;
-    for (auto& p : spec.parameters)
-      if (p.name == name) {
-        p.value = value;
-        found = true;
-      }
-    if (!found) throw ModelError("unknown parameter '" + name + "'");
-  }
-  return Model(std::move(spec));
-}
-
-// ---- parameter targets --------------------------------------------------------
-namespace {
-
-template <class T>
-T& element(std::vector<T>& items, const std::string& name, const std::string& path) {
-  for (auto& item : items)
-    if (item.name == name) return item;
-  throw ModelError("target '" + path + "': no element named '" + name + "'");
-}
-
-}  // namespace
-
-void apply_parameter_target(ModelSpec& spec, const std::string& path, double value) {
-  const auto colon = path.find(':');
-  const auto dot = path.rfind('.');
-  if (colon == std::string::npos || dot == std::string::npos || dot < colon)
-    throw ModelError("target '" + path + "': expected 'collection:element.field'");
-  const std::string collection = path.substr(0, colon);
-  const std::string name = path.substr(colon + 1, dot - colon - 1);
-  const std::string field = path.substr(dot + 1);
-  auto bad_field = [&]() { return ModelError("target '" + path + "': unknown field '" + field + "'"); };
-
-  if (collection == "body") {
-    auto& b = element(spec.bodies, name, path);
-    if (field == "mass") b.mass = value;
-    else if (field == "inertia") b.inertia = value;
-    else if (field == "com_x") b.com.x() = value;
-    else if (field == "com_y") b.com.y() = value;
-    else throw bad_field();
-  } else if (collection == "point") {
-    const auto slash = name.find('/');
-    if (slash == std::string::npos) throw ModelError("target '" + path + "': points are named 'body/point'");
-    const std::string body = name.substr(0, slash), point = name.substr(slash + 1);
-    PointSpec* target = nullptr;
-    for (auto& p : spec.points)
-      if (p.body == body && p.name == point) target = &p;
-    if (!target) throw ModelError("target '" + path + "': no point '" + name + "'");
-    if (field == "x") target->local.x() = value;
-    else if (field == "y") target->local.y() = value;
-    else throw bad_field();
-  } else if (collection == "joint") {
-    auto& j = element(spec.joints, name, path);
-    if (field == "lower") j.lower = value;
-    else if (field == "upper") j.upper = value;
-    else if (field == "angle") j.angle = value;
-    else if (field == "stop_stiffness") j.stop_stiffness = value;
-    else if (field == "stop_damping") j.stop_damping = value;
-    else throw bad_field();
-  } else if (collection == "force") {
-    auto& f = element(spec.forces, name, path);
-    if (field == "stiffness") f.stiffness = value;
-    else if (field == "rest") f.rest = value;
-    else if (field == "damping") f.damping = value;
-    else if (field == "area") f.area = value;
-    else if (field == "pressure") f.pressure.value = value;
-    else if (field == "torque") f.torque = value;
-    else if (field == "force_x") f.force.x() = value;
-    else if (field == "force_y") f.force.y() = value;
-    else if (field == "target_x") f.target.x() = value;
-    else if (field == "target_y") f.target.y() = value;
-    else if (field == "target_angle") f.target_angle = value;
-    else if (field == "release_time") f.release_time = value;
-    else throw bad_field();
-  } else if (collection == "shape") {
-    auto& s = element(spec.shapes, name, path);
-    if (field == "radius") s.radius = value;
-    else if (field == "ax") s.a.x() = value;
-    else if (field == "ay") s.a.y() = value;
-    else if (field == "bx") s.b.x() = value;
-    else if (field == "by") s.b.y() = value;
-    else throw bad_field();
-  } else if (collection == "contact") {
-    auto& c = element(spec.contacts, name, path);
-    if (field == "stiffness") c.law.stiffness = value;
-    else if (field == "exponent") c.law.exponent = value;
-    else if (field == "restitution") c.law.restitution = value;
-    else if (field == "onset_velocity_floor") c.law.onset_velocity_floor = value;
-    else if (field == "friction") c.friction.coefficient = value;
-    else if (field == "transition_velocity") c.friction.transition_velocity = value;
-    else throw bad_field();
-  } else if (collection == "inequality") {
-    auto& in = element(spec.inequalities, name, path);
-    if (field == "lower") in.lower = value;
-    else if (field == "upper") in.upper = value;
-    else throw bad_field();
-  } else {
-    throw ModelError("target '" + path + "': unknown collection '" + collection +
-                     "' (body, point, joint, force, shape, contact, inequality)");
   }
 }
 

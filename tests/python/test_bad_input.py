@@ -81,10 +81,6 @@ def test_other_bad_descriptions():
         build(lambda s: s.add_body("crank", 1.0, 1.0))
     with pytest.raises(ValueError, match="reserved"):
         build(lambda s: s.add_body("ground", 1.0, 1.0))
-    with pytest.raises(ValueError, match="parameter 'p'.*no element named 'nothing'"):
-        build(lambda s: s.add_parameter("p", 1.0, [("force:nothing.stiffness", 1.0)]))
-    with pytest.raises(ValueError, match="unknown collection"):
-        build(lambda s: s.add_parameter("p", 1.0, [("widget:O.stiffness", 1.0)]))
     with pytest.raises(ValueError, match="unknown pressure profile"):
         build(lambda s: s.add_actuator("cyl", "ground/D", "crank/tip", 1e-5, 1e6, profile="sine"))
     with pytest.raises(ValueError, match="force element 'cyl'.*area"):
@@ -113,8 +109,6 @@ def test_bad_state_input(four_bar):
         og.assemble(m, bad)
     with pytest.raises(ValueError, match="unknown joint 'Z'"):
         og.assemble(m, q, joints={"Z": 0.1})
-    with pytest.raises(ValueError, match="unknown parameter 'nope'"):
-        m.with_parameters({"nope": 1.0})
     with pytest.raises(ValueError, match="onset velocities"):
         og.generalized_forces(og.Model(disk_on_segment_spec()), 0.0, np.zeros(3), np.zeros(3), np.zeros(5))
 

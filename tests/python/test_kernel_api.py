@@ -71,12 +71,11 @@ def test_mass_and_energy(four_bar):
     assert og.kinetic_energy(m, v) == pytest.approx(0.5 * np.sum(d * v * v))
 
 
-def test_spring_actuator_energy_forces_and_parameters():
+def test_spring_actuator_energy_and_forces():
     s = four_bar_spec()
     s.add_joint_spring("crank_spring", "O", stiffness=0.5, rest=0.2, damping=0.01)
     s.add_actuator("cyl", "ground/D", "crank/tip", area=5e-5, pressure=1e6, profile="smooth", start_time=0.0,
                    end_time=0.1)
-    s.add_parameter("k_crank", 0.5, [("force:crank_spring.stiffness", 1.0)])
     m = og.Model(s)
     q = og.assemble(m, four_bar_guess(m, 0.7), joints={"O": 0.7})
     tip = og.point_position(m, q, "crank/tip")
@@ -96,11 +95,6 @@ def test_spring_actuator_energy_forces_and_parameters():
     assert np.allclose(og.generalized_forces(m, 1.0, q, np.zeros(9)), -g)
     assert np.allclose(dfdv, fd_jacobian(lambda y: og.generalized_forces(m, 1.0, q, y), v), atol=1e-8)
     assert np.allclose(dfdq, fd_jacobian(lambda y: og.generalized_forces(m, 1.0, y, v), q), atol=1e-5)
-    # Parameters: a copy with another stiffness, the original untouched.
-    m2 = m.with_parameters({"k_crank": 2.0})
-    assert m2.parameter("k_crank") == 2.0 and m.parameter("k_crank") == 0.5
-    assert og.potential_energy(m2, 1.0, q) - og.potential_energy(m, 1.0, q) == pytest.approx(
-        0.5 * 1.5 * (0.7 - 0.2) ** 2, rel=1e-12)
 
 
 def test_contact_reports_match_hertz():

@@ -3,7 +3,6 @@
 // everything that changes during a solve lives in the caller's buffers (kernel.hpp).
 #pragma once
 
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -89,9 +88,6 @@ class Model {
  public:
   explicit Model(ModelSpec spec);  // validates; throws ModelError naming the culprit
 
-  // A copy with named parameters set to new values (the spec is re-validated).
-  Model with_parameters(const std::map<std::string, double>& values) const;
-
   const ModelSpec& spec() const { return spec_; }
   const std::string& name() const { return spec_.name; }
 
@@ -113,7 +109,6 @@ class Model {
   int force_index(const std::string& name) const;
   int shape_index(const std::string& name) const;
   int contact_index(const std::string& name) const;
-  double parameter(const std::string& name) const;
 
   // Times at which a force element switches (hold releases): a dynamic solver stops there.
   std::vector<double> switching_times() const;
@@ -129,8 +124,5 @@ class Model {
   std::vector<Inequality> inequalities_;
   int num_constraints_ = 0;
 };
-
-// Applies one parameter target ("collection:element.field") to a spec; throws ModelError.
-void apply_parameter_target(ModelSpec& spec, const std::string& path, double value);
 
 }  // namespace orthograsp

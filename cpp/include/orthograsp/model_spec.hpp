@@ -157,18 +157,6 @@ struct InequalitySpec {
   double lower = -kInf, upper = kInf;
 };
 
-// A named scalar that sets fields of the spec: each target is "collection:element.field"
-// (e.g. "contact:palm.stiffness", "point:T/P2.x", "shape:object.radius") times `scale`.
-struct ParameterTarget {
-  std::string path;
-  double scale = 1.0;
-};
-struct ParameterSpec {
-  std::string name;
-  double value = 0.0;
-  std::vector<ParameterTarget> targets;
-};
-
 struct ModelSpec {
   std::string name = "model";
   std::vector<BodySpec> bodies;  // without ground
@@ -178,7 +166,6 @@ struct ModelSpec {
   std::vector<ShapeSpec> shapes;
   std::vector<ContactSpec> contacts;
   std::vector<InequalitySpec> inequalities;
-  std::vector<ParameterSpec> parameters;
 };
 
 }  // namespace orthograsp
