@@ -20,9 +20,11 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(NLopt REQUIRED)
 
 # --- the kernel: one static library shared by the tests and the module -------
-file(GLOB ORTHOGRASP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
+file(GLOB_RECURSE ORTHOGRASP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
 add_library(orthograsp_kernel STATIC ${ORTHOGRASP_SOURCES})
 target_include_directories(orthograsp_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+# Internal headers (cpp/src/dynamic/*.hpp): for the kernel and its tests, not installed.
+target_include_directories(orthograsp_kernel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
 target_link_libraries(orthograsp_kernel PUBLIC
   Eigen3::Eigen
   SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
