@@ -42,6 +42,8 @@ void bind_dynamic(py::module_& m) {
       .def_readwrite("max_step", &DynamicOptions::max_step, "s, 0 = unlimited")
       .def_readwrite("initial_step", &DynamicOptions::initial_step, "s, 0 = IDA's estimate")
       .def_readwrite("max_steps", &DynamicOptions::max_steps, "step budget of a run")
+      .def_readwrite("max_wall_time", &DynamicOptions::max_wall_time,
+                     "s, wall-time limit of one solve or simulate (inf = none): reaching it ends with 'failed'")
       .def_readwrite("max_events", &DynamicOptions::max_events, "root-event budget of a run")
       .def_readwrite("max_retries", &DynamicOptions::max_retries, "re-initialisations after IDA failures, over the run")
       .def_readwrite("linear_solver", &DynamicOptions::linear_solver, "'dense' or 'klu'")
@@ -58,6 +60,8 @@ void bind_dynamic(py::module_& m) {
       .def_readwrite("history_every", &DynamicOptions::history_every, "record every N-th step")
       .def_readwrite("history_interval", &DynamicOptions::history_interval,
                      "s; > 0: sample at a fixed interval instead (interpolated)")
+      .def_readwrite("max_history_samples", &DynamicOptions::max_history_samples,
+                     "history samples kept at most; when full the grid is thinned by 2 (History.decimation)")
       .def("validate", &DynamicOptions::validate, "Raises ValueError naming a bad field.")
       .def("__repr__", &options_repr);
 

@@ -46,7 +46,22 @@ void bind_result(py::module_& m) {
       .def_readonly("t", &History::t)
       .def_readonly("q", &History::q)
       .def_readonly("v", &History::v)
-      .def_readonly("kinetic_energy", &History::kinetic_energy);
+      .def_readonly("kinetic_energy", &History::kinetic_energy)
+      .def_readonly("decimation", &History::decimation,
+                    "1, or the factor by which the sample grid was thinned to stay within max_history_samples");
+  py::class_<Degradation>(m, "Degradation", "How a dynamic run degraded from the integrator settings asked for.")
+      .def_readonly("retries_used", &Degradation::retries_used, "re-initialisations after IDA failures")
+      .def_readonly("order_capped", &Degradation::order_capped,
+                    "the BDF order was capped below max_order for part of the run")
+      .def_readonly("max_order_used", &Degradation::max_order_used, "the highest BDF order IDA used")
+      .def_readonly("fallbacks", &Degradation::fallbacks, "each fallback taken, in words, in order")
+      .def_readonly("degraded", &Degradation::degraded)
+      .def("__repr__", [](const Degradation& d) {
+        return "<Degradation degraded=" + std::string(d.degraded ? "True" : "False") +
+               " retries_used=" + std::to_string(d.retries_used) +
+               " order_capped=" + std::string(d.order_capped ? "True" : "False") +
+               " max_order_used=" + std::to_string(d.max_order_used) + ">";
+      });
   py::class_<Stability>(m, "Stability")
       .def_readonly("evaluated", &Stability::evaluated)
       .def_readonly("stable", &Stability::stable)
@@ -75,6 +90,7 @@ void bind_result(py::module_& m) {
       .def_readonly("wall_time", &Result::wall_time)
       .def_readonly("events", &Result::events)
       .def_readonly("history", &Result::history)
+      .def_readonly("degradation", &Result::degradation, "dynamic: retries, order cap, fallbacks")
       .def_readonly("stability", &Result::stability)
       .def_readonly("minima", &Result::minima)
       .def("__repr__", [](const Result& r) {

@@ -1,9 +1,9 @@
 // DynamicSolver: the IDA driver. A run integrates step by step (IDA_ONE_STEP); its parts
 // live in their own internal files and are tested alone:
 //  - dynamic/events:   root functions, onsets / separations / stops, switching schedule;
-//  - dynamic/retries:  re-initialisation after IDA failures;
+//  - dynamic/retries:  re-initialisation after IDA failures, the order cap and its lifting;
 //  - dynamic/settle:   the equilibrium test of solve();
-//  - dynamic/history:  the time history;
+//  - dynamic/history:  the bounded time history;
 //  - dynamic/sundials: RAII for the SUNDIALS objects.
 // This file holds the IDA callbacks, the integrator set-up and restarts, and the loop.
 #include "orthograsp/dynamic_solver.hpp"
@@ -266,12 +266,21 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
   const Model& model = model_;
   const DynamicOptions& opt = options_;
   const int n = model.num_coordinates(), m = model.num_constraints();
+  if (n == 0)
+    throw std::invalid_argument("DynamicSolver: model '" + model.name() +
+                                "' has no moving body (0 coordinates): there is nothing to integrate");
   if (q0_in.size() != n)
     throw std::invalid_argument("DynamicSolver: q0 has " + std::to_string(q0_in.size()) + " entries, the model has " +
                                 std::to_string(n) + " coordinates");
   if (v0_in.size() != 0 && v0_in.size() != n)
     throw std::invalid_argument("DynamicSolver: v0 has " + std::to_string(v0_in.size()) + " entries, expected " +
                                 std::to_string(n) + " (or none for rest)");
+  // The history grid index is a long: refuse an interval that asks for absurdly many
+  // samples (below that, the history is decimated to max_history_samples).
+  if (opt.record_history && opt.history_interval > 0.0 && (t_end - opt.start_time) / opt.history_interval > 1e12)
+    throw std::invalid_argument("DynamicOptions: history_interval = " + fmt(opt.history_interval) +
+                                " s asks for more than 1e12 samples over the run (at most max_history_samples = " +
+                                std::to_string(opt.max_history_samples) + " are kept)");
   const VectorXd q0 = q0_in;
   const VectorXd v0 = v0_in.size() == 0 ? VectorXd::Zero(n) : VectorXd(v0_in);
   if (!q0.allFinite() || !v0.allFinite()) throw std::invalid_argument("DynamicSolver: q0 or v0 contains NaN or infinity");
@@ -309,6 +318,7 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
   const int nc = state.events.num_contacts();
 
   double max_phi = 0.0, max_phiv = 0.0;
+  int max_order_used = 0;
   double t = t0;
   long sample_index = 1;
   double next_sample = t0 + opt.history_interval;
@@ -380,6 +390,12 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
     q_good = q;
     v_good = v;
     t_good = t;
+    int order = 0;
+    if (IDAGetLastOrder(mem, &order) == IDA_SUCCESS) max_order_used = std::max(max_order_used, order);
+    if (retry.step_succeeded()) {
+      check_flag(IDASetMaxOrd(mem, opt.max_order), "IDASetMaxOrd");
+      retry.cap_lifted(t, false);
+    }
 
     // Closure diagnostics at every returned state.
     if (m > 0) {
@@ -442,9 +458,15 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
                    " s (chattering contact or stop?)";
       break;
     }
+    if (elapsed() > opt.max_wall_time) {
+      end_status = "failed";
+      end_reason = "wall-time limit max_wall_time = " + fmt(opt.max_wall_time) + " s reached at t = " + fmt(t) + " s";
+      break;
+    }
     if (need_restart) {
       try {
         ida.restart(t, q, v, 0.0, opt.max_order, schedule.next_stop());  // a restart also restores the order
+        retry.cap_lifted(t, true);
       } catch (const std::exception& e) {
         end_status = "failed";
         end_reason = "restart at t = " + fmt(t) + " s failed: " + e.what();
@@ -475,6 +497,7 @@ Result DynamicSolver::run(const VecRef& q0_in, const VecRef& v0_in, double t_end
   result.reactions = joint_reactions(model, result.q, result.lambda);
   history.add(-1, t, result.q, result.v);
   if (history.enabled()) result.history = history.take(n);
+  result.degradation = retry.degradation(t, max_order_used);
   auto& st = result.statistics;
   const Counters& counters = ida.counters;
   st["steps"] = counters.steps;

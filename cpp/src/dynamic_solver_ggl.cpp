@@ -40,6 +40,8 @@ void DynamicOptions::validate() const {
   require(!std::isnan(settle_earliest), "settle_earliest must not be NaN");
   require(history_every >= 1, "history_every must be >= 1");
   require(history_interval >= 0.0 && std::isfinite(history_interval), "history_interval must be >= 0");
+  require(max_history_samples >= 2, "max_history_samples must be >= 2");
+  require(max_wall_time > 0.0 && !std::isnan(max_wall_time), "max_wall_time must be > 0 (s; inf = no limit)");
 }
 
 // ---- consistent values -----------------------------------------------------------------

@@ -140,6 +140,14 @@ class History:
     q: Array
     v: Array
     kinetic_energy: Array
+    decimation: int  # 1, or the factor the sample grid was thinned by (max_history_samples)
+
+class Degradation:
+    retries_used: int
+    order_capped: bool
+    max_order_used: int
+    fallbacks: List[str]
+    degraded: bool
 
 class Stability:
     evaluated: bool
@@ -171,6 +179,7 @@ class Result:
     wall_time: float
     events: List[Event]
     history: History
+    degradation: Degradation
     stability: Stability
     minima: List[Minimum]
 
@@ -186,6 +195,7 @@ class DynamicOptions:
     max_step: float  # 0 = unlimited
     initial_step: float  # 0 = IDA's estimate
     max_steps: int  # 500000
+    max_wall_time: float  # 300 s per solve / simulate
     max_events: int  # 20000
     max_retries: int  # 2
     linear_solver: str  # "dense" | "klu"
@@ -199,6 +209,7 @@ class DynamicOptions:
     record_history: bool  # False
     history_every: int  # 1
     history_interval: float  # 0 (> 0: fixed sampling interval)
+    max_history_samples: int  # 100000
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 

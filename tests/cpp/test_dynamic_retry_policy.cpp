@@ -1,5 +1,6 @@
 // The retry policy of the dynamic solver alone (dynamic/retries.hpp): how many retries,
-// with which first step, order cap and algebraic tolerance, and what the failure reason says.
+// with which first step, order cap and algebraic tolerance, when the order cap is lifted,
+// and what the degradation record and the failure reason say.
 #include <cmath>
 
 #include "check.hpp"
@@ -27,6 +28,45 @@ TEST_CASE(retries_are_counted_and_bounded) {
   const std::string why = p.failure_reason("IDA_CONV_FAIL", 0.1, 1e-15);
   CHECK(why.find("tried 2 re-initialisation(s)") != std::string::npos);
   CHECK(why.find("at t = 0.1 s") != std::string::npos);
+}
+
+TEST_CASE(order_cap_is_lifted_after_enough_steps) {
+  DynamicOptions o;
+  RetryPolicy p(o);
+  CHECK(!p.step_succeeded());  // nothing capped: nothing to lift
+  p.retry(0.0, 1e-6, "IDA_CONV_FAIL");
+  CHECK(p.capped());
+  int steps = 0;
+  while (!p.step_succeeded()) ++steps;
+  CHECK(steps + 1 == RetryPolicy::kStepsBeforeLift);
+  p.cap_lifted(0.01, false);
+  CHECK(!p.capped());
+  const Degradation d = p.degradation(1.0, 5);
+  CHECK(d.degraded && d.order_capped && d.retries_used == 1 && d.max_order_used == 5);
+  CHECK(d.fallbacks.size() == 2);
+  CHECK(d.fallbacks[0].find("retry 1 at t = 0 s after IDA_CONV_FAIL") != std::string::npos);
+  CHECK(d.fallbacks[1].find("lifted at t = 0.01 s") != std::string::npos);
+}
+
+TEST_CASE(a_cap_that_lasts_is_reported) {
+  DynamicOptions o;
+  RetryPolicy p(o);
+  p.retry(0.0, 1e-6, "IDA_CONV_FAIL");
+  const Degradation d = p.degradation(2.5, 2);
+  CHECK(d.order_capped && d.fallbacks.size() == 2);
+  CHECK(d.fallbacks.back().find("still capped at 2 at the end of the run (t = 2.5 s)") != std::string::npos);
+}
+
+TEST_CASE(no_cap_below_a_low_max_order_and_a_clean_run_is_not_degraded) {
+  DynamicOptions o;
+  o.max_order = 2;
+  RetryPolicy low(o);
+  low.retry(0.0, 1e-6, "IDA_CONV_FAIL");
+  CHECK(!low.capped());
+  const Degradation d = low.degradation(1.0, 2);
+  CHECK(!d.order_capped && d.degraded && d.retries_used == 1);
+  const Degradation clean = RetryPolicy(DynamicOptions{}).degradation(1.0, 5);
+  CHECK(!clean.degraded && clean.fallbacks.empty() && clean.retries_used == 0);
 }
 
 TEST_MAIN()

@@ -55,13 +55,15 @@ struct DynamicOptions {
   double rtol = 1e-6;                 // relative tolerance (q and v)
   double atol_q = 1e-9;               // m or rad
   double atol_v = 1e-7;               // m/s or rad/s
-  double atol_algebraic = 1e-4;       // lambda (N, N m) and mu: looser, see TOOLCHAIN.md
+  double atol_algebraic = 1e-4;       // lambda (N, N m) and mu (benchmarks/dynamic.py reviews it)
   int max_order = 5;                  // BDF order cap, 1..5
   double max_step = 0.0;              // s, 0 = no limit
   double initial_step = 0.0;          // s, 0 = IDA's estimate (after every restart)
   long max_steps = 500000;            // total over the run; reaching it ends with "failed"
+  double max_wall_time = 300.0;       // s, over one solve or simulate; reaching it ends with "failed"
   int max_events = 20000;             // root events over the run (guards chattering)
-  int max_retries = 2;                // re-initialisations after IDA failures, over the run
+  int max_retries = 2;                // re-initialisations after IDA failures, over the run (the
+                                      // result's Degradation says which were taken)
   std::string linear_solver = "dense";  // "dense" or "klu" (sparse, SUNLinSol_KLU)
 
   // ---- run --------------------------------------------------------------------------
@@ -80,6 +82,9 @@ struct DynamicOptions {
   bool record_history = false;
   int history_every = 1;          // record every N-th step (history_interval == 0)
   double history_interval = 0.0;  // s; > 0: sample at start_time + k * interval (interpolated)
+  long max_history_samples = 100000;  // at most this many samples are kept: when full, every
+                                      // second one is dropped and the grid spacing doubles
+                                      // (History::decimation says by how much)
 
   // Throws std::invalid_argument naming the bad field.
   void validate() const;

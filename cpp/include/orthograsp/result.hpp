@@ -34,6 +34,19 @@ struct History {
   Eigen::VectorXd t;
   Eigen::MatrixXd q, v;
   Eigen::VectorXd kinetic_energy;
+  // 1, or the factor by which the requested sample grid was thinned to stay within
+  // DynamicOptions::max_history_samples.
+  int decimation = 1;
+};
+
+// How a dynamic run degraded from the integrator settings asked for (all zero / empty
+// for a clean run).
+struct Degradation {
+  int retries_used = 0;       // re-initialisations after IDA failures
+  bool order_capped = false;  // the BDF order was capped below max_order for part of the run
+  int max_order_used = 0;     // the highest BDF order IDA used
+  std::vector<std::string> fallbacks;  // each fallback taken, in words, in order
+  bool degraded = false;      // any of the above
 };
 
 // Second-order check at a static equilibrium: the Hessian of the Lagrangian reduced to
@@ -69,6 +82,7 @@ struct Result {
   double wall_time = 0.0;  // s
   std::vector<Event> events;        // dynamic
   History history;                  // dynamic, when requested
+  Degradation degradation;          // dynamic
   Stability stability;              // static
   std::vector<Minimum> minima;      // static multistart
 };

@@ -1,11 +1,9 @@
 #include "dynamic/history.hpp"
 
-#include <limits>
-
 namespace orthograsp::dynamic {
 
 HistoryRecorder::HistoryRecorder(const DynamicOptions& o, VectorXd mass)
-    : enabled_(o.record_history), max_samples_(std::numeric_limits<long>::max()), mass_(std::move(mass)) {}
+    : enabled_(o.record_history), max_samples_(o.max_history_samples), mass_(std::move(mass)) {}
 
 void HistoryRecorder::add(long index, double t, const VecRef& q, const VecRef& v) {
   if (!enabled_) return;
@@ -49,6 +47,7 @@ History HistoryRecorder::take(int n) const {
     h.q.row(i) = q_[i].transpose();
     h.v.row(i) = v_[i].transpose();
   }
+  h.decimation = decimation();
   return h;
 }
 

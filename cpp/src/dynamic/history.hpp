@@ -1,5 +1,8 @@
-// The time history of a dynamic run: samples on a grid (every history_every-th step, or
-// every history_interval seconds). Internal to the kernel.
+// The time history of a dynamic run, bounded: samples on a grid (every history_every-th
+// step, or every history_interval seconds), at most max_history_samples of them. When
+// the buffer is full, every second sample is dropped and the grid spacing doubles (the
+// result says by how much in History::decimation), so memory stays bounded whatever the
+// interval asked for. Internal to the kernel.
 #pragma once
 
 #include <Eigen/Core>
