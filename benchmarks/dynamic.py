@@ -6,9 +6,17 @@ hand-sized surrogate (10 bodies, 30 coordinates, 22 constraints, 7 contacts, a p
 actuator with stroke stops, an object held until 0.15 s) run to equilibrium at K_c = 1e5
 and 1e9. Prints a table; asserts nothing about time.
 
-    ORTHOGRASP_CORE_PATH=build/dyn/bindings PYTHONPATH=python python3 benchmarks/dynamic.py
+Then the review of the default algebraic tolerance (DynamicOptions.atol_algebraic, the
+absolute tolerance of the multipliers lambda and mu): step counts, retries, degradation
+and the error against a tight reference on SUNDIALS' slider-crank example (idaSlCrank:
+Haug's slider-crank, crank inertia 1, rod mass 1 and inertia 2, spring-damper k = c = 1,
+free length 1, force 1 on the slider end; rtol 1e-6, atol 1e-7, 10 s) and on the cases
+above, and the order cap after retries at rtol 1e-10.
+
+    ORTHOGRASP_CORE_PATH=build/dyn/bindings PYTHONPATH=python python3 benchmarks/dynamic.py [--review-only]
 """
 import math
+import sys
 import time
 
 import numpy as np
@@ -193,6 +201,70 @@ def hand_surrogate(K):
     return m, q0, None
 
 
+def sundials_slider_crank():
+    """SUNDIALS' idaSlCrank example in absolute coordinates: crank (inertia J1 = 1 about
+    its pivot, centre of mass there) with its pin at a = 0.5; rod of length 1 whose
+    reference point (mass 2 m2 = 1, inertia J2 = 2 about it) slides on the x axis; a
+    spring-damper (k = 1, c = 1, free length 1) between the crank's and the rod's middles;
+    a horizontal force F = 1 at the rod's reference point. Start: crank at 90 deg, at rest.
+    (The example applies F's moment differently; the mechanism and its stiffness are the same.)"""
+    a = 0.5
+    s = og.ModelSpec("sundials_slider_crank")
+    s.add_body("crank", 1.0, 1.0)
+    s.add_body("rod", 1.0, 2.0)
+    for p in (("ground", "O", [0, 0]), ("crank", "O", [0, 0]), ("crank", "pin", [a, 0]),
+              ("crank", "mid", [a / 2, 0]), ("rod", "ref", [0, 0]), ("rod", "pin", [-1.0, 0]),
+              ("rod", "mid", [-0.5, 0])):
+        s.add_point(*p)
+    s.add_revolute("crank_pivot", "ground/O", "crank/O")
+    s.add_revolute("crank_rod", "crank/pin", "rod/pin")
+    s.add_pin_in_slot("slider", "ground/O", "rod/ref", [1.0, 0.0])
+    s.add_linear_spring("tsda", "crank/mid", "rod/mid", 1.0, 1.0, 1.0)
+    s.add_constant_force("F", "rod/ref", [1.0, 0.0])
+    m = og.Model(s)
+    q, p = math.pi / 2, math.asin(-a)
+    guess = np.array([0.0, 0.0, q, math.cos(p), 0.0, p])
+    return m, og.assemble(m, guess), None
+
+
+def review_atol_algebraic():
+    print("\natol_algebraic review (steps = IDA steps; error = max |q - q_ref| at the end, q_ref at rtol 1e-11)")
+    m, q0, _ = sundials_slider_crank()
+    ref_o = og.DynamicOptions()
+    ref_o.rtol, ref_o.atol_q, ref_o.atol_v, ref_o.atol_algebraic = 1e-11, 1e-13, 1e-13, 1e-9
+    ref = og.DynamicSolver(m, ref_o).simulate(q0, None, 10.0)
+    print(f"  reference: {ref.status}, {ref.statistics['steps']:.0f} steps")
+    print(f"  {'case':<34} {'atol_alg':>8} {'steps':>6} {'jac':>5} {'retry':>5} {'order':>5} {'capped':>6} "
+          f"{'error':>9} status")
+    for rtol in (1e-6, 1e-10):
+        for atol_alg in (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
+            o = og.DynamicOptions()
+            o.rtol, o.atol_q, o.atol_v, o.atol_algebraic = rtol, 1e-7 if rtol > 1e-8 else 1e-11, \
+                1e-7 if rtol > 1e-8 else 1e-11, atol_alg
+            r = og.DynamicSolver(m, o).simulate(q0, None, 10.0)
+            d = r.degradation
+            err = float(np.max(np.abs(r.q - ref.q))) if r.success else float("nan")
+            print(f"  {'SUNDIALS slider-crank rtol=%g' % rtol:<34} {atol_alg:8.0e} {r.statistics['steps']:6.0f} "
+                  f"{r.statistics['jacobian_evaluations']:5.0f} {d.retries_used:5d} {d.max_order_used:5d} "
+                  f"{str(d.order_capped):>6} {err:9.2e} {r.status}")
+            for f in d.fallbacks:
+                print(f"      {f}")
+    # The same candidates on the cases of the main table: no failures, no retries.
+    cases = [("pendulum", pendulum, 30.0), ("four-bar", four_bar, 30.0), ("slider-crank", slider_crank, 30.0),
+             ("disk drop K=1e5", lambda: disk(1e5, False), 5.0), ("disk drop K=1e9", lambda: disk(1e9, False), 5.0),
+             ("hand surrogate K=1e5", lambda: hand_surrogate(1e5), 5.0),
+             ("hand surrogate K=1e9", lambda: hand_surrogate(1e9), 5.0)]
+    for name, builder, t_end in cases:
+        model, q, v = builder()
+        for atol_alg in (1e-2, 1e-4, 1e-6, 1e-7):
+            o = og.DynamicOptions()
+            o.t_end, o.atol_algebraic = t_end, atol_alg
+            r = og.DynamicSolver(model, o).solve(q, v)
+            d = r.degradation
+            print(f"  {name:<34} {atol_alg:8.0e} {r.statistics['steps']:6.0f} {r.statistics['jacobian_evaluations']:5.0f} "
+                  f"{d.retries_used:5d} {d.max_order_used:5d} {str(d.order_capped):>6} {'':>9} {r.status}")
+
+
 def run(name, model, q0, v0, options):
     row = [name, f"{model.num_coordinates:3d}/{model.num_constraints:2d}"]
     results = {}
@@ -230,7 +302,7 @@ def main():
             o.t_end = 5.0
             run(f"disk {'spring' if pressed else 'drop'} K={K:.0e}", *disk(K, pressed), o)
     for K in (1e5, 1e9):
-        o = og.DynamicOptions()  # the study's settle criteria (CONCEPT.md section 7)
+        o = og.DynamicOptions()  # the study's settle criteria (exemplary concept, [dynamic])
         o.settle_kinetic_energy = 1e-9
         o.settle_speed = 1e-4
         o.settle_window = 0.05
@@ -242,4 +314,6 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    if "--review-only" not in sys.argv[1:]:
+        main()
+    review_atol_algebraic()
