@@ -204,7 +204,7 @@ def hand_surrogate(K):
 def sundials_slider_crank():
     """SUNDIALS' idaSlCrank example in absolute coordinates: crank (inertia J1 = 1 about
     its pivot, centre of mass there) with its pin at a = 0.5; rod of length 1 whose
-    reference point (mass 2 m2 = 1, inertia J2 = 2 about it) slides on the x axis; a
+    reference point (mass m2 = 1, inertia J2 = 2 about it) slides on the x axis; a
     spring-damper (k = 1, c = 1, free length 1) between the crank's and the rod's middles;
     a horizontal force F = 1 at the rod's reference point. Start: crank at 90 deg, at rest.
     (The example applies F's moment differently; the mechanism and its stiffness are the same.)"""
@@ -228,12 +228,14 @@ def sundials_slider_crank():
 
 
 def review_atol_algebraic():
-    print("\natol_algebraic review (steps = IDA steps; error = max |q - q_ref| at the end, q_ref at rtol 1e-11)")
+    print("\natol_algebraic review (steps = IDA steps; error = max |q - q_ref| at 10 s against the reference below)")
     m, q0, _ = sundials_slider_crank()
     ref_o = og.DynamicOptions()
-    ref_o.rtol, ref_o.atol_q, ref_o.atol_v, ref_o.atol_algebraic = 1e-11, 1e-13, 1e-13, 1e-9
+    ref_o.rtol, ref_o.atol_q, ref_o.atol_v, ref_o.atol_algebraic = 1e-10, 1e-12, 1e-12, 1e-4
     ref = og.DynamicSolver(m, ref_o).simulate(q0, None, 10.0)
-    print(f"  reference: {ref.status}, {ref.statistics['steps']:.0f} steps")
+    print(f"  reference (rtol 1e-10, atol 1e-12): {ref.status}, {ref.statistics['steps']:.0f} steps")
+    if not ref.success:
+        raise SystemExit("the reference run failed: " + ref.reason)
     print(f"  {'case':<34} {'atol_alg':>8} {'steps':>6} {'jac':>5} {'retry':>5} {'order':>5} {'capped':>6} "
           f"{'error':>9} status")
     for rtol in (1e-6, 1e-10):
@@ -302,7 +304,7 @@ def main():
             o.t_end = 5.0
             run(f"disk {'spring' if pressed else 'drop'} K={K:.0e}", *disk(K, pressed), o)
     for K in (1e5, 1e9):
-        o = og.DynamicOptions()  # the study's settle criteria (exemplary concept, [dynamic])
+        o = og.DynamicOptions()  # the study's settle criteria (docs/exemplary_concept.md section 7)
         o.settle_kinetic_energy = 1e-9
         o.settle_speed = 1e-4
         o.settle_window = 0.05

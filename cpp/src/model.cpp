@@ -375,6 +375,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     }
     inequalities_.push_back(r);
   }
+  grasp_indices_ = resolve_grasp_rule(*this);
 }
 
 }  // namespace orthograsp

@@ -55,7 +55,11 @@ struct DynamicOptions {
   double rtol = 1e-6;                 // relative tolerance (q and v)
   double atol_q = 1e-9;               // m or rad
   double atol_v = 1e-7;               // m/s or rad/s
-  double atol_algebraic = 1e-4;       // lambda (N, N m) and mu (benchmarks/dynamic.py reviews it)
+  // lambda (N, N m) and mu: looser (algebraic, recomputed from the final state). 1e-4 is the
+  // smallest value that needs no retry on any case of benchmarks/dynamic.py: 1e-6 takes 243
+  // instead of 363 steps on SUNDIALS' slider-crank (same error, 7e-6) but fails the four-bar
+  // and needs retries on the hand surrogate; 1e-7 fails the hand surrogate.
+  double atol_algebraic = 1e-4;
   int max_order = 5;                  // BDF order cap, 1..5
   double max_step = 0.0;              // s, 0 = no limit
   double initial_step = 0.0;          // s, 0 = IDA's estimate (after every restart)

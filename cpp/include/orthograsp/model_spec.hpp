@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "orthograsp/grasp.hpp"
+
 namespace orthograsp {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -166,6 +168,7 @@ struct ModelSpec {
   std::vector<ShapeSpec> shapes;
   std::vector<ContactSpec> contacts;
   std::vector<InequalitySpec> inequalities;
+  GraspRule grasp;  // what holding the object means (grasp.hpp); default: no object declared
 };
 
 }  // namespace orthograsp
