@@ -50,11 +50,9 @@ class ModelSpec:
     def add_contact_gap(self, name: str, contact: str, lower: float = 0.0, upper: float = ...) -> None: ...
     def set_grasp_rule(self, object_body: str, groups: Dict[str, List[str]], contact_force_threshold: float = 0.5,
                        net_force_ratio: float = 0.01) -> None: ...
-    def add_parameter(self, name: str, value: float, targets: Sequence[Tuple[str, float]]) -> None: ...
 
 class Model:
     def __init__(self, spec: ModelSpec) -> None: ...
-    def with_parameters(self, values: Dict[str, float]) -> "Model": ...
     name: str
     spec: ModelSpec
     num_bodies: int
@@ -68,7 +66,6 @@ class Model:
     shape_names: List[str]
     inequality_names: List[str]
     inequality_bounds: Array
-    parameters: Dict[str, float]
     switching_times: List[float]
     def body_index(self, name: str) -> int: ...
     def point_index(self, ref: str) -> int: ...
@@ -81,7 +78,6 @@ class Model:
     def force_info(self, name: str) -> dict: ...
     def contact_info(self, name: str) -> dict: ...
     def shape_info(self, name: str) -> dict: ...
-    def parameter(self, name: str) -> float: ...
 
 # ---- kernel evaluations ---------------------------------------------------------------
 def point_position(model: Model, q: Array, point: str) -> Array: ...
@@ -147,6 +143,14 @@ class History:
     q: Array
     v: Array
     kinetic_energy: Array
+    decimation: int  # 1, or the factor the sample grid was thinned by (max_history_samples)
+
+class Degradation:
+    retries_used: int
+    order_capped: bool
+    max_order_used: int
+    fallbacks: List[str]
+    degraded: bool
 
 class Stability:
     evaluated: bool
@@ -207,6 +211,7 @@ class Result:
     wall_time: float
     events: List[Event]
     history: History
+    degradation: Degradation
     stability: Stability
     minima: List[Minimum]
     grasp: GraspEvaluation  # the model's grasp rule at q (NoObjectDeclared without one)
@@ -223,6 +228,7 @@ class DynamicOptions:
     max_step: float  # 0 = unlimited
     initial_step: float  # 0 = IDA's estimate
     max_steps: int  # 500000
+    max_wall_time: float  # 300 s per solve / simulate
     max_events: int  # 20000
     max_retries: int  # 2
     linear_solver: str  # "dense" | "klu"
@@ -236,6 +242,7 @@ class DynamicOptions:
     record_history: bool  # False
     history_every: int  # 1
     history_interval: float  # 0 (> 0: fixed sampling interval)
+    max_history_samples: int  # 100000
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 
