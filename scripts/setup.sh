@@ -25,7 +25,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 echo "== installing Python build and test requirements"
 .venv/bin/python -m pip install -q --disable-pip-version-check \
-  "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22" "matplotlib>=3.5" "pytest>=7"
+  "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.22" "matplotlib>=3.5" "pandas>=1.5" "nlopt>=2.7" "pytest>=7"
 echo "== building and installing orthograsp (C++ kernel + Python package)"
 # No build isolation: the build directory (build/<wheel tag>) is kept, so rebuilds are incremental.
 .venv/bin/python -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps .

@@ -14,4 +14,6 @@ if _os.environ.get("ORTHOGRASP_CORE_PATH"):
 from ._core import *  # noqa: F401,F403,E402
 from ._core import AssemblyError, Model, ModelError, ModelSpec  # noqa: E402
 
+from .sensitivities import sensitivities  # noqa: E402  (pandas is imported only when called)
+
 __version__ = "0.1.0"

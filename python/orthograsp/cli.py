@@ -55,6 +55,9 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.add_argument("--out", help="also draw the equilibrium into this PNG file")
+    v.add_argument("--sensitivities", action="store_true",
+                   help="static model: add d(metric)/d(parameter) for every parameter (implicit function theorem "
+                        "at the equilibrium; see orthograsp.sensitivities)")
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
                         "'not the static grasp' flag")
@@ -113,8 +116,19 @@ def _cmd_solve(args) -> int:
     if args.out and res.q is not None:
         from .figures import save_configuration
         save_configuration(built, res.q, args.out, title=f"{args.model}: {res.status}")
+    sens = None
+    if args.sensitivities:
+        if args.model != "static":
+            raise CliError("--sensitivities needs --model static")
+        if res.success:
+            from .sensitivities import compute_sensitivities
+            from .solve import static_options
+            sens = compute_sensitivities(concept, res.q, fixed_coordinates=static_options(built).fixed_coordinates)
     if args.json:
-        print(json.dumps(res.to_json(), indent=1, allow_nan=False, default=_json_default))
+        out = res.to_json()
+        if sens is not None:
+            out["sensitivities"] = sens.to_json()
+        print(json.dumps(out, indent=1, allow_nan=False, default=_json_default))
     else:
         m = res.metrics
         print(f"{args.model}: {res.status} ({res.reason}) in {res.solve_time_s:.3f} s")
@@ -129,10 +143,23 @@ def _cmd_solve(args) -> int:
             print("  joints [deg]: " + ", ".join(f"{k} {v:.2f}" for k, v in m.joint_angles_deg.items()))
         for f in res.flags:
             print(f"  flag: {f}")
+        if sens is not None:
+            print(_format_sensitivities(sens))
     if not res.success:
         print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def _format_sensitivities(sens) -> str:
+    if not sens.valid:
+        return f"  sensitivities: not given: {sens.reason}"
+    rows = ["F_hold_N", "torque_ratio", "cylinder_length_mm"]
+    lines = ["  sensitivities (per unit of the parameter)   " + "  ".join(f"{r:>18}" for r in rows) + "   margin"]
+    for p in sens.parameters:
+        vals = "  ".join(f"{sens.get(r, p):>18.6g}" for r in rows)
+        lines.append(f"    {p:<40} {vals}   {sens.margin[p]:.3g} ({sens.margin_event[p]})")
+    return "\n".join(lines)
 
 
 def _json_default(x):

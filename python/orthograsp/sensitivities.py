@@ -1,0 +1,420 @@
+"""Sensitivities of a static equilibrium: d(metric)/d(parameter) by the implicit function
+theorem on the KKT system, at the selected equilibrium and its active set (no re-solve).
+
+At an equilibrium q* with multipliers nu = (lambda, mu_A) of the equalities Phi and the
+active inequalities h_A (convention grad V + Phi_q^T lambda + h_Aq^T mu_A = 0, on the free
+coordinates F), the KKT residual is
+
+    R(q, nu, p) = [ (grad V + Phi_q^T lambda + h_Aq^T mu_A)_F ;  Phi ;  h_A - bound_A ] = 0,
+
+and for a parameter p:  K [dq_F; dnu] = -dR/dp,  K = [[H_L, G^T], [G, 0]],
+H_L = Hess V + sum lambda_i Hess Phi_i + sum mu_k Hess h_k,  G = [Phi_q; h_Aq] on F.
+
+What is exact and what is differenced:
+* K is exact: the kernel's Hessians (forward-mode AD of every element) and Jacobians.
+* dR/dp (partial, at the FIXED state q*, nu) is a central difference over p with the
+  concept re-resolved and the model rebuilt at p +- h (parameters enter through the
+  concept's expressions: geometry, stiffnesses, pressures, limits).
+* Each metric m(q, p) is differenced too: dm/dq by central differences in q (steps
+  1e-8 m, 1e-7 rad), dm/dp at fixed q with the model rebuilt at p +- h.
+  dm/dp(total) = dm/dq dq/dp + dm/dp.
+
+Active-set changes: the result is only meaningful while the active set (which
+inequalities are at a bound, which contacts indent, on which part of a segment each
+contact lies) stays the same. At a degenerate state (an active inequality with a vanishing
+multiplier, a contact just grazing, an inactive inequality at its bound, a contact point at
+a segment's end) no derivative is given (NaN) and `reason` says why. Otherwise each
+parameter gets `margin`: the first-order parameter change (either way) at which the
+active set would change, and the event that sets it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["Sensitivities", "compute_sensitivities", "sensitivities", "metric_names", "metric_vector"]
+
+_T_STATIC = 1e9  # the static model's "t = infinity" (holds released, actuators at their final value)
+_P_RELATIVE_STEP = 1e-6  # dR/dp at the fixed state: h = 1e-6 max(|p|, 1)
+_TANGENT_RELATIVE_STEP = 1e-4  # metrics along the equilibrium's tangent: h = 1e-4 max(|p|, 1)
+_WEAK_MULTIPLIER = 1e-6  # an active inequality's force below this x max generalized force: weakly active
+_GRAZING_FORCE = 1e-6  # a contact force below this x F_hold (but indenting): grazing
+_NEAR_BOUND = 10.0  # an inactive inequality within this x the active tolerance of its bound: nearly active
+_SEGMENT_END = 1e-7  # a contact's projection parameter this close to 0 or 1: at a segment end
+
+
+@dataclass
+class Sensitivities:
+    """d(metric)/d(parameter) at one static equilibrium (parameters in the concept's units)."""
+
+    parameters: List[str]
+    metrics: List[str]
+    values: Dict[str, float]  # parameter values (file units)
+    metric_values: Dict[str, float]
+    matrix: np.ndarray  # (metrics, parameters); NaN where not valid
+    valid: bool
+    reason: str
+    active_set: Dict[str, Any]
+    margin: Dict[str, float]  # per parameter: |delta p| to the nearest active-set change (first order)
+    margin_event: Dict[str, str]
+    notes: Dict[str, str] = field(default_factory=dict)  # per parameter: e.g. one-sided difference
+    dq: Dict[str, np.ndarray] = field(default_factory=dict)  # per parameter: dq*/dp (SI per file unit)
+
+    def frame(self):
+        """A pandas DataFrame: rows = metrics, columns = parameters; attrs carry the rest."""
+        import pandas as pd
+
+        df = pd.DataFrame(self.matrix, index=pd.Index(self.metrics, name="metric"),
+                          columns=pd.Index(self.parameters, name="parameter"))
+        df.attrs.update({"valid": self.valid, "reason": self.reason, "active_set": self.active_set,
+                         "margin": dict(self.margin), "margin_event": dict(self.margin_event),
+                         "parameter_values": dict(self.values), "metric_values": dict(self.metric_values),
+                         "notes": dict(self.notes)})
+        return df
+
+    def get(self, metric: str, parameter: str) -> float:
+        return float(self.matrix[self.metrics.index(metric), self.parameters.index(parameter)])
+
+    def to_json(self) -> Dict[str, Any]:
+        def num(x):
+            return float(x) if math.isfinite(x) else None
+
+        return {
+            "method": "implicit function theorem on the KKT system (exact Hessian and Jacobians; "
+                      "parameter partials and metric partials by central differences at the fixed state)",
+            "valid": self.valid, "reason": self.reason,
+            "parameters": self.parameters,
+            "d_metric_d_parameter": {m: {p: num(self.matrix[i, j]) for j, p in enumerate(self.parameters)}
+                                     for i, m in enumerate(self.metrics)},
+            "active_set": self.active_set,
+            "active_set_margin": {p: num(v) for p, v in self.margin.items()},
+            "active_set_margin_event": self.margin_event,
+            "notes": self.notes,
+        }
+
+
+# ---- metrics as functions of (model, q) ------------------------------------------------
+def metric_names(rc) -> List[str]:
+    """The metrics differentiated: the study's columns, each contact's normal force and
+    each revolute joint's reported angle."""
+    names = ["F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio", "cylinder_length_mm"]
+    names += [f"F_N_{c}_N" for c in rc.contacts]
+    names += [f"angle_{j}_deg" for j, jt in rc.joints.items() if jt.type == "revolute"]
+    return names
+
+
+def metric_vector(rc, model, q: np.ndarray) -> np.ndarray:
+    """The values of metric_names(rc) at q (the same formulas as metrics.grasp_metrics)."""
+    from .metrics import grasp_metrics
+
+    g = grasp_metrics(rc, model, q, touch_threshold=math.inf)
+    forces = {c["element"]: c["normal_force_N"] for c in g.contacts}
+    out = [g.F_hold_N, g.F_hold_finger_N, g.F_pull_N, g.torque_ratio, g.cylinder_length_mm]
+    out += [forces[c] for c in rc.contacts]
+    out += [g.joint_angles_deg[j] for j, jt in rc.joints.items() if jt.type == "revolute"]
+    return np.array(out, dtype=float)
+
+
+def _auxiliary(model, q: np.ndarray) -> np.ndarray:
+    """Contact gaps (m) and projection parameters, for the active-set margins."""
+    reports = _core.contact_reports(model, _T_STATIC, q)
+    return np.array([r.gap for r in reports] + [r.along for r in reports], dtype=float)
+
+
+# ---- the pieces of the KKT system ----------------------------------------------------------
+def _inequality_units(rc, model) -> List[str]:
+    """'m' or 'rad' (or '1') per kernel inequality: joint limits first, then the named ones."""
+    units = []
+    for name in model.inequality_names:
+        if name.endswith(".limits") and name[:-7] in rc.joints:
+            units.append("m" if rc.joints[name[:-7]].type == "prismatic" else "rad")
+        else:
+            t = rc.inequalities[name].type
+            units.append("1" if t == "turn_sine" else "m")
+    return units
+
+
+def _active_inequalities(model, q: np.ndarray, units: Sequence[str], tolerance: float) -> List[Tuple[int, int]]:
+    """(index, side) of the inequalities at a bound: side -1 lower, +1 upper."""
+    h = np.asarray(_core.inequality_values(model, q))
+    bounds = np.asarray(model.inequality_bounds).reshape(-1, 2)
+    active = []
+    for k, (lo, hi) in enumerate(bounds):
+        tol = tolerance * (1e-3 if units[k] == "m" else 1.0)
+        if math.isfinite(lo) and h[k] - lo <= tol:
+            active.append((k, -1))
+        elif math.isfinite(hi) and hi - h[k] <= tol:
+            active.append((k, +1))
+    return active
+
+
+def _kkt_residual(model, q, lam, mu_full, active, free) -> np.ndarray:
+    """R(q, nu, p) for the model built at p (multipliers held fixed)."""
+    g = np.asarray(_core.potential_gradient(model, _T_STATIC, q))
+    r1 = g.copy()
+    if model.num_constraints:
+        r1 += np.asarray(_core.constraint_jacobian(model, q)).T @ lam
+    parts = [r1[free]]
+    if model.num_constraints:
+        parts.append(np.asarray(_core.constraint_residual(model, q)))
+    if active:
+        jh = np.asarray(_core.inequality_jacobian(model, q))
+        parts[0] = parts[0] + (jh.T @ mu_full)[free]
+        h = np.asarray(_core.inequality_values(model, q))
+        bounds = np.asarray(model.inequality_bounds).reshape(-1, 2)
+        parts.append(np.array([h[k] - bounds[k, 0 if side < 0 else 1] for k, side in active]))
+    return np.concatenate(parts)
+
+
+def _parameter_step(value: float) -> float:
+    return _P_RELATIVE_STEP * max(abs(value), 1.0)
+
+
+def _with_parameter(concept, name: str, value: float):
+    """The concept with one parameter changed, resolved lazily (with_overrides would also
+    validate the dynamic model at every difference step)."""
+    from .concepts import Concept
+
+    return Concept(concept.name, concept.source, concept.data, concept.parameters,
+                   {**concept.overrides, name: float(value)})
+
+
+def _richardson(f: Callable[[float], List[np.ndarray]], x0: float, h: float) -> List[np.ndarray]:
+    """Central differences of every array f returns, at steps h and h/2, extrapolated
+    (error O(h^4)): the contact forces vary on the scale of the indentation (microns)."""
+    fp, fm, fp2, fm2 = f(x0 + h), f(x0 - h), f(x0 + h / 2), f(x0 - h / 2)
+    return [(4 * (a2 - b2) / h - (a - b) / (2 * h)) / 3 for a, b, a2, b2 in zip(fp, fm, fp2, fm2)]
+
+
+def compute_sensitivities(concept, q: np.ndarray, parameters: Optional[Sequence[str]] = None, *,
+                          fixed_coordinates: Optional[Sequence[int]] = None,
+                          active_tolerance: float = 1e-6) -> Sensitivities:
+    """Sensitivities at the static equilibrium q of `concept` (a Concept with its overrides).
+
+    parameters: names from concept.parameters (default: all). fixed_coordinates: indices
+    of q kept fixed by the static solve (default: the concept's [static] fixed list).
+    active_tolerance: an inequality within this (in mm for lengths, rad otherwise) of a
+    bound is active (the static solver's own default)."""
+    from .concepts import build_model
+    from .concepts.schema import ConceptError
+
+    rc = concept.resolve("static")
+    model = build_model(rc)
+    q = np.asarray(q, dtype=float)
+    n = model.num_coordinates
+    if q.shape != (n,) or not np.all(np.isfinite(q)):
+        raise ValueError(f"q must be {n} finite coordinates of the concept's static model")
+    names = list(concept.parameters) if parameters is None else list(parameters)
+    for p in names:
+        if p not in concept.parameters:
+            raise ValueError(f"unknown parameter '{p}' (known: {', '.join(concept.parameters)})")
+    if fixed_coordinates is None:
+        fixed_coordinates = []
+        for ref in rc.static.fixed:
+            body, comp = ref.split(".")
+            fixed_coordinates.append(model.coordinate_index(body) + {"x": 0, "y": 1, "phi": 2}[comp])
+    fixed = set(int(i) for i in fixed_coordinates)
+    free = np.array([i for i in range(n) if i not in fixed], dtype=int)
+    comp_of = ["x", "y", "phi"] * (n // 3)
+    D = np.array([1e-3 if comp_of[i] != "phi" else 1.0 for i in free])  # variable scaling (mm, rad)
+
+    units = _inequality_units(rc, model)
+    active = _active_inequalities(model, q, units, active_tolerance)
+    m_eq = model.num_constraints
+    jphi = np.asarray(_core.constraint_jacobian(model, q)) if m_eq else np.zeros((0, n))
+    jh_all = np.asarray(_core.inequality_jacobian(model, q)).reshape(-1, n)
+    G = np.vstack([jphi[:, free]] + [jh_all[[k for k, _ in active]][:, free]] if active else [jphi[:, free]])
+    grad = np.asarray(_core.potential_gradient(model, _T_STATIC, q))
+    # multipliers: least squares on the free coordinates (as the solver's own check)
+    nu, *_ = np.linalg.lstsq(G.T, -grad[free], rcond=None)
+    lam = nu[:m_eq]
+    mu_full = np.zeros(len(units))
+    for a, (k, _) in enumerate(active):
+        mu_full[k] = nu[m_eq + a]
+    stationarity = grad[free] + G.T @ nu
+    force_scale = max(float(np.max(np.abs(grad[free] * D))), 1e-300)  # J per (mm or rad)
+
+    H = np.asarray(_core.potential_hessian(model, _T_STATIC, q))
+    if m_eq:
+        H = H + np.asarray(_core.constraint_hessian_contraction(model, q, lam))
+    if active:
+        H = H + np.asarray(_core.inequality_hessian_contraction(model, q, mu_full))
+    Hf = H[np.ix_(free, free)]
+
+    # ---- degeneracy of the active set at this state ----
+    problems: List[str] = []
+    reports = _core.contact_reports(model, _T_STATIC, q)
+    f_hold = sum(r.normal_force for r in reports)
+    h_now = np.asarray(_core.inequality_values(model, q))
+    bounds = np.asarray(model.inequality_bounds).reshape(-1, 2)
+    inames = list(model.inequality_names)
+    for a, (k, side) in enumerate(active):
+        pushed = abs(nu[m_eq + a]) * float(np.linalg.norm(jh_all[k, free] * D))
+        if pushed <= _WEAK_MULTIPLIER * force_scale:
+            problems.append(f"inequality '{inames[k]}' is at its {'upper' if side > 0 else 'lower'} bound with a "
+                            f"vanishing multiplier (weakly active: the derivative is one-sided)")
+        wrong = nu[m_eq + a] * side < 0  # grad V = -mu grad h: at an upper bound mu >= 0
+        if wrong and pushed > _WEAK_MULTIPLIER * force_scale:
+            problems.append(f"inequality '{inames[k]}': multiplier of the wrong sign (not a KKT point)")
+    active_k = {k for k, _ in active}
+    for k in range(len(units)):
+        if k in active_k:
+            continue
+        slack = min(h_now[k] - bounds[k, 0], bounds[k, 1] - h_now[k])
+        if slack <= _NEAR_BOUND * active_tolerance * (1e-3 if units[k] == "m" else 1.0):
+            problems.append(f"inequality '{inames[k]}' is {slack:.3g} from its bound but not active")
+    for r in reports:
+        if 0.0 < r.indentation and r.normal_force <= _GRAZING_FORCE * max(f_hold, 1e-300):
+            problems.append(f"contact '{r.name}' is grazing (indentation {r.indentation:.3g} m, "
+                            f"{r.normal_force:.3g} N): touching / not touching is undecided")
+        if r.indentation > 0.0 and (abs(r.along) <= _SEGMENT_END or abs(r.along - 1.0) <= _SEGMENT_END):
+            problems.append(f"contact '{r.name}' lies at an end of its segment (along = {r.along:.3g})")
+
+    # ---- scaled KKT matrix: x = q/D, rows of G normalised ----
+    Gs = G * D[None, :]
+    row = 1.0 / np.maximum(np.linalg.norm(Gs, axis=1), 1e-300) if G.shape[0] else np.zeros(0)
+    Gs = Gs * row[:, None]
+    nf, nc = len(free), G.shape[0]
+    K = np.zeros((nf + nc, nf + nc))
+    K[:nf, :nf] = D[:, None] * Hf * D[None, :]
+    K[:nf, nf:] = Gs.T
+    K[nf:, :nf] = Gs
+    sv = np.linalg.svd(K, compute_uv=False)
+    cond = sv[0] / sv[-1] if sv[-1] > 0 else math.inf
+    if not cond < 1e12:
+        problems.append(f"the KKT matrix is singular (condition {cond:.3g}): redundant constraints or a "
+                        "neutral direction; the equilibrium does not depend smoothly on the parameters")
+
+    mnames = metric_names(rc)
+    m0 = metric_vector(rc, model, q)
+    aux0 = _auxiliary(model, q)
+
+    values = concept.effective_parameters("static")
+    S = np.full((len(mnames), len(names)), math.nan)
+    margin: Dict[str, float] = {}
+    margin_event: Dict[str, str] = {}
+    notes: Dict[str, str] = {}
+    dq_all: Dict[str, np.ndarray] = {}
+    rscale = np.concatenate([D, row]) if nc else D
+    for j, pname in enumerate(names):
+        p0 = values[pname]
+        hp = _parameter_step(p0)
+
+        def at(value):
+            rcs = _with_parameter(concept, pname, value).resolve("static")
+            return rcs, build_model(rcs)
+
+        def residual(value):
+            return [_kkt_residual(at(value)[1], q, lam, mu_full, active, free)]
+        try:
+            dR = _richardson(residual, p0, hp)[0]
+        except (ConceptError, ValueError) as exc:
+            notes[pname] = f"the concept cannot be built within {pname} +- {hp:g}: {exc}"
+            margin[pname], margin_event[pname] = math.nan, ""
+            continue
+        # solve K dz = -dR in scaled form
+        rhs = -dR * rscale
+        dz, *_ = np.linalg.lstsq(K, rhs, rcond=None)
+        dq_f = D * dz[:nf]
+        dnu = row * dz[nf:] if nc else np.zeros(0)
+        dqa = np.zeros(n)
+        dqa[free] = dq_f
+        dq_all[pname] = dqa
+
+        # metrics along the equilibrium's tangent (q + e dq/dp, p + e): one directional
+        # difference, free of the cancellation that dm/dq dq/dp would suffer (the contact
+        # forces vary on the micron scale of the indentation in every single coordinate)
+        def along_tangent(value):
+            rcs, mod = at(value)
+            qq = q + (value - p0) * dqa
+            b = np.asarray(mod.inequality_bounds, dtype=float).reshape(-1, 2)
+            return [np.concatenate([metric_vector(rcs, mod, qq), _auxiliary(mod, qq)]),
+                    np.asarray(_core.inequality_values(mod, qq)), np.where(np.isfinite(b), b, 0.0)]
+        try:
+            total, dh, dB = _richardson(along_tangent, p0, _TANGENT_RELATIVE_STEP * max(abs(p0), 1.0))
+        except (ConceptError, ValueError) as exc:
+            notes[pname] = f"the concept cannot be built near {pname} = {p0:g}: {exc}"
+            margin[pname], margin_event[pname] = math.nan, ""
+            continue
+        S[:, j] = total[:len(mnames)]
+        # ---- first-order distance to an active-set change ----
+        events: List[Tuple[float, str]] = []
+        for k in range(len(units)):
+            if k in active_k:
+                a = [i for i, (kk, _) in enumerate(active) if kk == k][0]
+                mu, dmu = nu[m_eq + a], dnu[m_eq + a]
+                if dmu != 0.0:
+                    events.append((abs(mu / dmu), f"inequality '{inames[k]}' leaves its bound"))
+            else:
+                for b, dsgn in ((0, 1.0), (1, -1.0)):
+                    if math.isfinite(bounds[k, b]):
+                        slack = dsgn * (h_now[k] - bounds[k, b])
+                        rate = dsgn * (dh[k] - dB[k, b])
+                        if rate != 0.0:
+                            events.append((abs(slack / rate), f"inequality '{inames[k]}' reaches its "
+                                                              f"{'lower' if b == 0 else 'upper'} bound"))
+        nm, nr = len(mnames), len(reports)
+        gaps, along = aux0[:nr], aux0[nr:]
+        dgap = total[nm:nm + nr]
+        dalong = total[nm + nr:]
+        for i, r in enumerate(reports):
+            if dgap[i] != 0.0:
+                events.append((abs(gaps[i] / dgap[i]), f"contact '{r.name}' {'opens' if gaps[i] < 0 else 'closes'}"))
+            if r.indentation > 0.0 and dalong[i] != 0.0:
+                for edge in (0.0, 1.0):
+                    events.append((abs((along[i] - edge) / dalong[i]),
+                                   f"contact '{r.name}' crosses its segment's end {'A' if edge == 0 else 'B'}"))
+        if events:
+            d, what = min(events)
+            margin[pname], margin_event[pname] = float(d), what
+        else:
+            margin[pname], margin_event[pname] = math.inf, ""
+
+    valid = not problems
+    if not valid:
+        S[:] = math.nan
+    active_set = {
+        "inequalities": [{"name": inames[k], "bound": "upper" if s > 0 else "lower",
+                          "multiplier": float(nu[m_eq + a])} for a, (k, s) in enumerate(active)],
+        "contacts_indenting": [r.name for r in reports if r.indentation > 0.0],
+        "contact_segment_parts": {r.name: ["end A", "interior", "end B"][r.segment_case] for r in reports
+                                  if r.indentation > 0.0},
+        "stationarity_residual": float(np.max(np.abs(stationarity * D)) / force_scale) if nf else 0.0,
+        "kkt_condition": float(cond),
+    }
+    return Sensitivities(names, mnames, {p: float(values[p]) for p in names},
+                         {m: float(v) for m, v in zip(mnames, m0)}, S, valid,
+                         "; ".join(problems) if problems else "", active_set, margin, margin_event, notes, dq_all)
+
+
+def sensitivities(concept="exemplary", parameters: Optional[Sequence[str]] = None, *,
+                  overrides: Optional[Dict[str, float]] = None, result=None):
+    """d(metric)/d(parameter) at the static equilibrium as a pandas DataFrame
+    (rows: metrics, columns: parameters; NaN where the active set is degenerate).
+
+    concept: a Concept, a shipped concept name or a file path; overrides: parameter values;
+    result: a static CaseResult of that concept (else it is solved here). df.attrs holds
+    'valid', 'reason', 'active_set', 'margin' (per parameter: first-order distance to an
+    active-set change) and the metric values."""
+    return _sensitivities_of(concept, parameters, overrides, result).frame()
+
+
+def _sensitivities_of(concept, parameters, overrides, result) -> Sensitivities:
+    from .concepts import Concept, build, load_concept
+    from .solve import solve_static, static_options
+
+    if not isinstance(concept, Concept):
+        concept = load_concept(concept, overrides)
+    elif overrides:
+        concept = concept.with_overrides(overrides)
+    if result is None:
+        result = solve_static(build(concept, "static"))
+    if not result.success or result.q is None:
+        raise ValueError(f"no static equilibrium to differentiate: {result.status} ({result.reason})")
+    fixed = list(static_options(result.built).fixed_coordinates) if result.built is not None else None
+    return compute_sensitivities(concept, result.q, parameters, fixed_coordinates=fixed)

@@ -1,0 +1,85 @@
+"""Sensitivities at the static equilibrium (implicit function theorem on the KKT system)
+against central finite differences of re-solved equilibria, on the exemplary concept."""
+import math
+
+import numpy as np
+import pytest
+
+import orthograsp as og
+from orthograsp.concepts import build, exemplary
+from orthograsp.sensitivities import compute_sensitivities, metric_vector
+from orthograsp.solve import solve_static, static_options
+
+# 14 parameters that shape the static equilibrium (geometry, drive, springs, object)
+PARAMETERS = ["L_T_mm", "B_T_mm", "H_T_mm", "L_B_mm", "pressure_MPa", "k_finger", "k_thumb", "beta0_deg",
+              "fixation_mm", "bracket_mm", "p_PP_mm", "p_IP_mm", "p_MC_mm", "D_obj_mm"]
+DESIGNS = [{"L_T_mm": 50.0, "D_obj_mm": 67.5}, {"L_T_mm": 40.0, "D_obj_mm": 75.0},
+           {"L_T_mm": 60.0, "D_obj_mm": 60.0}]
+RELATIVE_STEP = 1e-4  # of the finite differences of re-solved equilibria
+TOLERANCE = 1e-4      # relative
+
+
+def _resolve(concept, q_guess):
+    """The equilibrium near q_guess (one tight solve, no continuation)."""
+    built = build(concept, "static")
+    opts = static_options(built)
+    opts.stiffness_stages = []
+    opts.tolerance = 1e-13
+    res = og.StaticSolver(built.model, opts).solve(q_guess)
+    assert res.status == "converged", res.reason
+    return metric_vector(built.rc, built.model, np.asarray(res.q))
+
+
+@pytest.mark.parametrize("design", DESIGNS, ids=lambda d: f"L_T={d['L_T_mm']:g},D={d['D_obj_mm']:g}")
+def test_sensitivities_match_resolved_finite_differences(design):
+    concept = exemplary(**design)
+    res = solve_static(build(concept, "static"))
+    assert res.success
+    sens = compute_sensitivities(concept, res.q, PARAMETERS)
+    assert sens.valid, sens.reason
+    checked = 0
+    for p in PARAMETERS:
+        p0 = sens.values[p]
+        h = RELATIVE_STEP * max(abs(p0), 1.0)
+        if not sens.margin[p] > 10 * h:
+            continue  # the active set would change within the difference step: not comparable
+        fd = (_resolve(concept.with_overrides({p: p0 + h}), res.q)
+              - _resolve(concept.with_overrides({p: p0 - h}), res.q)) / (2 * h)
+        ift = sens.matrix[:, sens.parameters.index(p)]
+        # relative, with a floor for derivatives that vanish: 1e-6 of the metric's own size
+        # per unit of the parameter's size (e.g. the DIP angle does not depend on k_finger)
+        m0 = np.array([sens.metric_values[m] for m in sens.metrics])
+        floor = 1e-6 * np.maximum(np.abs(m0), 1.0) / max(abs(p0), 1.0)
+        err = np.abs(ift - fd) / np.maximum(np.abs(fd), floor / TOLERANCE)
+        worst = int(np.argmax(err))
+        assert err[worst] <= TOLERANCE, (f"{p}: d {sens.metrics[worst]} = {ift[worst]:.9g} (IFT) vs "
+                                         f"{fd[worst]:.9g} (re-solved), relative {err[worst]:.2e}")
+        checked += 1
+    assert checked >= 10, f"only {checked} parameters could be compared"
+
+
+def test_dataframe_and_degenerate_active_set_reported():
+    concept = exemplary()
+    res = solve_static(build(concept, "static"))
+    df = og.sensitivities(concept, ["pressure_MPa", "k_finger"], result=res)
+    assert list(df.columns) == ["pressure_MPa", "k_finger"]
+    assert {"F_hold_N", "F_pull_N", "torque_ratio", "cylinder_length_mm", "F_N_PP_N", "angle_mcp_deg"} <= set(df.index)
+    assert df.attrs["valid"]
+    # F_pull = mu F_hold with mu a parameter: exact relation between the rows
+    mu = concept.effective_parameters("static")["pull_friction_coefficient"]
+    assert df.loc["F_pull_N", "pressure_MPa"] == pytest.approx(mu * df.loc["F_hold_N", "pressure_MPa"], rel=1e-9)
+    # pressure scales every force: F_hold grows with it
+    assert df.loc["F_hold_N", "pressure_MPa"] > 0
+
+    # A state where a contact just grazes: move the palm's contact onto the object by
+    # placing the equilibrium ... simplest degenerate case: an inequality made active at
+    # the solution with no force on it (the cylinder's upper limit set to its current length).
+    L = res.metrics.cylinder_length_mm
+    s_max = exemplary().effective_parameters("static")["s_max_mm"]
+    L_R = exemplary().effective_parameters("static")["L_R_mm"]
+    tight = concept.with_overrides(s_max_mm=L - L_R)
+    sens = compute_sensitivities(tight, res.q, ["pressure_MPa"])
+    assert not sens.valid
+    assert "cylinder.limits" in sens.reason and "weakly active" in sens.reason
+    assert math.isnan(sens.get("F_hold_N", "pressure_MPa"))
+    assert s_max > L - L_R
