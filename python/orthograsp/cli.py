@@ -1,4 +1,4 @@
-"""The `orthograsp` command line: study, solve, show.
+"""The `orthograsp` command line: study, solve, show, optimize, map.
 
 Errors (bad file, unknown parameter, impossible geometry, solver failure) end with exit
 status 1 (2 for usage errors) and a one-line message on stderr; `--debug` shows the
@@ -61,6 +61,28 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
                         "'not the static grasp' flag")
+
+    o = sub.add_parser("optimize", help="gradient-based design optimisation of the static grasp (NLopt, "
+                                        "fed with the sensitivities)")
+    o.add_argument("concept")
+    goal = o.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--maximize", metavar="METRIC", help="e.g. F_hold_N")
+    goal.add_argument("--minimize", metavar="METRIC")
+    o.add_argument("--vary", action="append", required=True, metavar="NAME=LO:HI", help="a parameter and its box")
+    o.add_argument("--constraint", action="append", metavar="METRIC>=V", help="'METRIC>=V' or 'METRIC<=V'")
+    o.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter overrides")
+    o.add_argument("--starts", type=int, default=1, help="optimiser starts over the box (default 1)")
+    o.add_argument("--algorithm", choices=("slsqp", "mma", "ccsaq"), default="slsqp")
+    o.add_argument("--max-evaluations", type=int, default=60, help="per start (default 60)")
+    o.add_argument("--out", required=True, help="directory for optimum.json, history.csv, optimum.png")
+
+    m = sub.add_parser("map", help="F_hold, torque ratio, stability margin and contact set over a 2-D design grid")
+    m.add_argument("concept")
+    m.add_argument("--grid", action="append", required=True, metavar="NAME=LO:HI:N",
+                   help="a parameter's grid (exactly two; N values from LO to HI)")
+    m.add_argument("--set", action="append", metavar="NAME=VALUE")
+    m.add_argument("--out", default="map", help="output stem: STEM.png and STEM.csv (default map)")
+    m.add_argument("--jobs", type=int, default=1, help="grid points solved in parallel threads")
 
     w = sub.add_parser("show", help="draw a concept's assembled starting configuration")
     w.add_argument("concept")
@@ -174,6 +196,51 @@ def _json_default(x):
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
+def _cmd_optimize(args) -> int:
+    from .concepts import load_concept
+    from .optimize import OptimizationError, optimize, parse_constraint, parse_vary
+
+    try:
+        variables = [parse_vary(v) for v in args.vary]
+        constraints = [parse_constraint(c) for c in args.constraint or []]
+        concept = load_concept(args.concept, parse_sets(args.set))
+        sense, metric = ("max", args.maximize) if args.maximize else ("min", args.minimize)
+
+        def show(row):
+            print(f"  start {row['start']} #{row['evaluation']:>3}: {metric} = {row['objective']:.8g}  "
+                  + ", ".join(f"{v.name}={row[v.name]:.6g}" for v in variables) + f"  ({row['solve']})"
+                  + ("" if row["ok"] else f"  FAILED: {row['reason']}"), flush=True)
+        result = optimize(concept, metric, sense, variables, constraints, starts=args.starts, out=Path(args.out),
+                          algorithm=args.algorithm, max_evaluations=args.max_evaluations, progress=show)
+    except OptimizationError as exc:
+        raise CliError(str(exc)) from None
+    print(f"optimum: {metric} = {result['objective']['value']:.8g} at "
+          + ", ".join(f"{k} = {v:.6g}" for k, v in result["parameters"].items())
+          + f" ({result['evaluations']} evaluations, {result['time_s']:.1f} s)")
+    for c in result["constraints"]:
+        print(f"  {c['constraint']}: {c['value']:.6g} ({'active' if c['active'] else 'inactive'})")
+    print(f"  {result['equilibrium']['cold_check']}")
+    print(f"written: {args.out}/optimum.json, history.csv, optimum.png")
+    return 0
+
+
+def _cmd_map(args) -> int:
+    from .concepts import load_concept
+    from .maps import MapError, parse_grid, run_map
+
+    try:
+        grids = [parse_grid(g) for g in args.grid]
+        concept = load_concept(args.concept, parse_sets(args.set))
+        if args.jobs < 1:
+            raise CliError("--jobs must be >= 1")
+        res = run_map(concept, grids, Path(args.out), jobs=args.jobs)
+    except MapError as exc:
+        raise CliError(str(exc)) from None
+    print(f"{res['points']} points ({res['failed']} without a grasp) in {res['time_s']:.1f} s")
+    print(f"written: {res['png']}, {res['csv']}")
+    return 0
+
+
 def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
@@ -188,7 +255,8 @@ def _cmd_show(args) -> int:
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show}[args.command](args)
+        return {"study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show, "optimize": _cmd_optimize,
+                "map": _cmd_map}[args.command](args)
     except KeyboardInterrupt:
         print("orthograsp: interrupted (a study re-run on the same --out continues)", file=sys.stderr)
         return 130
