@@ -1,0 +1,178 @@
+"""Stability and performance maps over a 2-D design grid: F_hold, the torque ratio, the
+grasp's stability margin (the smallest eigenvalue of the reduced Hessian of the Lagrangian,
+in the static solver's scaled units) and the set of touching elements, as one picture.
+
+Every grid point is an independent static solve (the concept's full multistart), so a
+map shows which grasp the model selects at each design, not a continuation branch.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import re
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Sequence
+
+import numpy as np
+
+__all__ = ["Grid", "MapError", "parse_grid", "map_points", "run_map", "draw_map"]
+
+
+class MapError(ValueError):
+    """Bad map input (grid syntax, unknown parameter)."""
+
+
+@dataclass
+class Grid:
+    name: str
+    values: List[float]
+
+
+def parse_grid(item: str) -> Grid:
+    """NAME=LO:HI:N (N values, ends included) or NAME=v1,v2,..."""
+    m = re.fullmatch(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*=\s*(.+)", item)
+    if not m:
+        raise MapError(f"--grid {item!r}: expected NAME=LO:HI:N or NAME=v1,v2,...")
+    name, spec = m.group(1), m.group(2)
+    try:
+        if ":" in spec:
+            lo, hi, n = spec.split(":")
+            lo, hi, count = float(lo), float(hi), int(n)
+            if count < 2 or not (math.isfinite(lo) and math.isfinite(hi)) or lo == hi:
+                raise MapError(f"--grid {item!r}: need finite LO != HI and N >= 2")
+            values = list(np.linspace(lo, hi, count))
+        else:
+            values = [float(v) for v in spec.split(",")]
+            if len(values) < 2 or not all(map(math.isfinite, values)):
+                raise MapError(f"--grid {item!r}: need at least two finite values")
+    except ValueError as exc:
+        if isinstance(exc, MapError):
+            raise
+        raise MapError(f"--grid {item!r}: not numbers ({exc})") from None
+    if len(values) > 200:
+        raise MapError(f"--grid {item!r}: more than 200 values")
+    return Grid(name, values)
+
+
+def _point(concept, a: str, va: float, b: str, vb: float) -> Dict[str, Any]:
+    from .concepts import ConceptError, build
+    from .solve import solve_static
+
+    row: Dict[str, Any] = {a: va, b: vb}
+    try:
+        res = solve_static(build(concept.with_overrides({a: va, b: vb}), "static"))
+    except (ConceptError, ValueError) as exc:  # impossible geometry at this design
+        row.update(status="not buildable", reason=" ".join(str(exc).split()))
+        return row
+    row.update(status=res.status, reason=res.reason if not res.success else "")
+    if res.success:
+        m = res.metrics
+        row.update(F_hold_N=m.F_hold_N, torque_ratio=m.torque_ratio, touching="+".join(m.touching),
+                   stability_min_eigenvalue=res.stability["min_eigenvalue"] if res.stability else math.nan,
+                   stable=bool(res.stability and res.stability["stable"]), cylinder_length_mm=m.cylinder_length_mm)
+    return row
+
+
+def map_points(concept, grids: Sequence[Grid], jobs: int = 1) -> List[Dict[str, Any]]:
+    if len(grids) != 2:
+        raise MapError(f"give exactly two --grid parameters (got {len(grids)})")
+    ga, gb = grids
+    if ga.name == gb.name:
+        raise MapError("the two --grid parameters must differ")
+    for g in grids:
+        if g.name not in concept.parameters:
+            raise MapError(f"unknown parameter '{g.name}' (known: {', '.join(concept.parameters)})")
+    tasks = [(va, vb) for vb in gb.values for va in ga.values]
+    if jobs <= 1:
+        return [_point(concept, ga.name, va, gb.name, vb) for va, vb in tasks]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:  # the solver releases the GIL
+        return list(pool.map(lambda t: _point(concept, ga.name, t[0], gb.name, t[1]), tasks))
+
+
+def draw_map(rows: List[Dict[str, Any]], grids: Sequence[Grid], path: Path, title: str = "") -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    ga, gb = grids
+    A, B = np.meshgrid(ga.values, gb.values)
+    shape = A.shape
+
+    def field(key):
+        return np.array([float(r.get(key, math.nan)) if r.get(key) is not None else math.nan for r in rows],
+                        dtype=float).reshape(shape)
+
+    failed = np.array([r["status"] != "converged" for r in rows]).reshape(shape)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8), sharex=True, sharey=True)
+    panels = [("F_hold_N", "F_hold (N)", "viridis"), ("torque_ratio", "torque ratio M_PIP / M_MCP", "plasma"),
+              ("stability_min_eigenvalue", "stability margin: smallest reduced-Hessian eigenvalue\n"
+                                           "(scaled units; <= 0: not stable)", "cividis")]
+    for ax, (key, label, cmap) in zip(axes.flat, panels):
+        Z = np.ma.masked_invalid(field(key))
+        if Z.count() >= 4 and np.ptp(Z.compressed()) > 0:
+            cs = ax.contourf(A, B, Z, levels=12, cmap=cmap)
+            ax.contour(A, B, Z, levels=cs.levels, colors="k", linewidths=0.3, alpha=0.5)
+            fig.colorbar(cs, ax=ax, fraction=0.046, pad=0.03)
+        else:
+            ax.pcolormesh(A, B, Z, cmap=cmap, shading="nearest")
+        ax.set_title(label, fontsize=9)
+    # stable = False marked on the stability panel
+    unstable = np.array([r.get("stable") is False for r in rows]).reshape(shape)
+    if unstable.any():
+        axes[1, 0].scatter(A[unstable], B[unstable], marker="x", color="red", s=20, label="not stable")
+        axes[1, 0].legend(fontsize=7, loc="best")
+    # contact sets: a discrete colour per distinct set of touching elements
+    sets = [r.get("touching") if r["status"] == "converged" else None for r in rows]
+    kinds = sorted({s for s in sets if s is not None}, key=lambda s: (s.count("+"), s))
+    labels = kinds + (["no grasp"] if failed.any() else [])
+    code = np.array([kinds.index(s) if s is not None else len(kinds) for s in sets], dtype=float).reshape(shape)
+    palette = list(plt.get_cmap("tab10").colors) + list(plt.get_cmap("Set3").colors)
+    colours = [palette[i % len(palette)] for i in range(len(kinds))] + (["#dddddd"] if failed.any() else [])
+    cmap = ListedColormap(colours)
+    ax = axes[1, 1]
+    ax.pcolormesh(A, B, code, cmap=cmap, norm=BoundaryNorm(np.arange(len(colours) + 1) - 0.5, len(colours)),
+                  shading="nearest")
+    ax.set_title("touching elements", fontsize=9)
+    ax.legend(handles=[Patch(color=c, label=l or "(none)") for c, l in zip(colours, labels)], fontsize=7,
+              loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    for ax in axes.flat:
+        if failed.any():
+            ax.scatter(A[failed], B[failed], marker=".", color="grey", s=12)
+        ax.scatter(A, B, marker="+", color="k", s=6, linewidths=0.4, alpha=0.4)
+    for ax in axes[1]:
+        ax.set_xlabel(ga.name)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(gb.name)
+    fig.suptitle(title or f"static grasp over {ga.name} x {gb.name} (grey dots: no grasp)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def run_map(concept, grids: Sequence[Grid], stem: Path, jobs: int = 1) -> Dict[str, Any]:
+    """Solve the grid, write STEM.csv and STEM.png; returns a summary."""
+    t0 = time.perf_counter()
+    rows = map_points(concept, grids, jobs)
+    wall = time.perf_counter() - t0
+    stem = Path(stem)
+    if stem.suffix.lower() in (".png", ".csv"):
+        stem = stem.with_suffix("")
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    keys = [grids[0].name, grids[1].name, "status", "F_hold_N", "torque_ratio", "stability_min_eigenvalue", "stable",
+            "touching", "cylinder_length_mm", "reason"]
+    csv_path, png_path = stem.with_suffix(".csv"), stem.with_suffix(".png")
+    with open(csv_path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    draw_map(rows, grids, png_path, title=f"{concept.name}: static grasp over {grids[0].name} x {grids[1].name} "
+                                          "(grey dots: no grasp)")
+    return {"points": len(rows), "failed": sum(r["status"] != "converged" for r in rows), "time_s": wall,
+            "png": str(png_path), "csv": str(csv_path), "rows": rows}

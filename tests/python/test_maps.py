@@ -1,0 +1,37 @@
+"""`orthograsp map` on the twin-lever test concept: every grid point solved, the picture and CSV written."""
+import csv
+from pathlib import Path
+
+import pytest
+
+from orthograsp.cli import main
+from orthograsp.maps import MapError, parse_grid
+
+LEVER = Path(__file__).parent / "data" / "twin_lever.toml"
+
+
+def test_map_writes_picture_and_csv(tmp_path):
+    stem = tmp_path / "lever_map"
+    assert main(["map", str(LEVER), "--grid", "tilt_deg=-4:4:3", "--grid", "pressure_MPa=0.3,0.6", "--out",
+                 str(stem)]) == 0
+    rows = list(csv.DictReader(open(stem.with_suffix(".csv"))))
+    assert len(rows) == 6
+    by = {(float(r["tilt_deg"]), float(r["pressure_MPa"])): r for r in rows}
+    # at 0.6 MPa the jaws clamp the disc: all three elements touch, F_hold even in the tilt
+    ok = [by[(t, 0.6)] for t in (-4.0, 0.0, 4.0)]
+    assert all(r["status"] == "converged" and r["touching"] == "L+R+palm" for r in ok)
+    assert float(ok[0]["F_hold_N"]) == pytest.approx(float(ok[2]["F_hold_N"]), rel=1e-7)
+    assert float(ok[1]["F_hold_N"]) < float(ok[0]["F_hold_N"])
+    assert all(float(r["stability_min_eigenvalue"]) > 0 for r in ok)
+    # at 0.3 MPa the springs win: no grasp, reported as such
+    assert all(by[(t, 0.3)]["status"] != "converged" for t in (-4.0, 0.0, 4.0))
+    assert stem.with_suffix(".png").stat().st_size > 10_000
+
+
+def test_grid_syntax():
+    assert parse_grid("a=0:1:3").values == [0.0, 0.5, 1.0]
+    assert parse_grid("a=1,2").values == [1.0, 2.0]
+    for bad in ("a", "a=0:1", "a=0:0:3", "a=1", "a=x,y"):
+        with pytest.raises(MapError):
+            parse_grid(bad)
+    assert main(["map", str(LEVER), "--grid", "tilt_deg=0:1:2", "--out", "/tmp/x"]) == 1  # one grid only
