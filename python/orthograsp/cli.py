@@ -126,6 +126,8 @@ def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
     from .solve import compare_with_static, solve_dynamic, solve_static
 
+    if args.sensitivities and args.model != "static":
+        raise CliError("--sensitivities needs --model static")
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
     res = solve_static(built) if args.model == "static" else solve_dynamic(built)
@@ -140,8 +142,6 @@ def _cmd_solve(args) -> int:
         save_configuration(built, res.q, args.out, title=f"{args.model}: {res.status}")
     sens = None
     if args.sensitivities:
-        if args.model != "static":
-            raise CliError("--sensitivities needs --model static")
         if res.success:
             from .sensitivities import compute_sensitivities
             from .solve import static_options

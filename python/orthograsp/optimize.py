@@ -5,10 +5,12 @@ The varied parameters are scaled to [0, 1] over their box; each start runs the o
 from one point of the box (the first from the concept's own values, clipped, the others
 from a Latin hypercube); consecutive iterates are solved warm (one solve from the
 previous equilibrium, accepted only when it converges to a stable state that holds the
-object; otherwise the concept's full multistart). An iterate whose grasp fails ends that
-start (NLopt cannot step over a missing value): the best feasible iterate so far is its
-result. The optimum is finally re-solved cold (full multistart) and its metrics and
-sensitivities written; if the cold solve selects another equilibrium, optimum.json says so.
+object; otherwise the concept's full multistart). An iterate whose grasp fails (or whose
+geometry cannot close) gets a value worse than the last good iterate's, growing with the
+distance from it, so that the optimiser backs off; after MAX_FAILED_ITERATES failures in a
+row the start ends with its best feasible iterate. The optimum is finally re-solved cold
+(full multistart) and its metrics and sensitivities written; if the cold solve selects
+another equilibrium, optimum.json says so.
 """
 from __future__ import annotations
 
@@ -24,8 +26,9 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Variable", "Constraint", "parse_vary", "parse_constraint", "optimize", "OptimizationError"]
+__all__ = ["Variable", "Constraint", "parse_vary", "parse_constraint", "optimize", "OptimizationError", "warm_static_solve"]
 
+MAX_FAILED_ITERATES = 5  # consecutive failed iterates (stepped back from) before a start ends
 ALGORITHMS = {"slsqp": "LD_SLSQP", "mma": "LD_MMA", "ccsaq": "LD_CCSAQ"}
 
 
@@ -128,7 +131,7 @@ class _Evaluator:
         except (ConceptError, ValueError) as exc:
             return Point(values, False, f"the concept cannot be built: {exc}")
         t0 = time.perf_counter()
-        q, how, reason = _solve(built, self.previous_q)
+        q, how, reason = warm_static_solve(built, self.previous_q)
         wall = time.perf_counter() - t0
         if q is None:
             return Point(values, False, reason, solve=how, solve_time_s=wall)
@@ -166,7 +169,7 @@ class _Evaluator:
                 vals = dict(values)
                 vals[v.name] = min(max(values[v.name] + s * h, v.lower), v.upper)
                 built = build(self.concept.with_overrides(vals), "static")
-                qq, _, reason = _solve(built, q)
+                qq, _, reason = warm_static_solve(built, q)
                 if qq is None:
                     raise OptimizationError(f"finite-difference solve failed at {vals}: {reason}")
                 rows.append((vals[v.name], dict(zip(metric_names(built.rc), metric_vector(built.rc, built.model, qq)))))
@@ -176,7 +179,7 @@ class _Evaluator:
         return grads
 
 
-def _solve(built, previous_q: Optional[np.ndarray]) -> Tuple[Optional[np.ndarray], str, str]:
+def warm_static_solve(built, previous_q: Optional[np.ndarray]) -> Tuple[Optional[np.ndarray], str, str]:
     """(q, 'warm'|'cold'|'warm->cold', reason). Warm: one solve from the neighbouring design's
     equilibrium, no continuation; accepted when it converges, holds the object and is stable."""
     from .solve import solve_static, static_options, validity
@@ -253,7 +256,7 @@ def optimize(concept, objective: str, sense: str, variables: Sequence[Variable],
     finals = []
     for k, x0 in enumerate(xs):
         ev.previous_q = None  # each start solves cold first
-        state = {"best": None, "n": 0}
+        state = {"best": None, "n": 0, "good": None, "failures": 0}
 
         def record(x, p: Point, start=k):
             state["n"] += 1
@@ -273,12 +276,25 @@ def optimize(concept, objective: str, sense: str, variables: Sequence[Variable],
                 if state["best"] is None or sign * val < sign * state["best"][1]:
                     state["best"] = (np.array(x), val)
 
+        def step_back(x, grad, good_value):
+            """A failed iterate (no grasp, impossible geometry): a value worse than the last
+            good iterate's, growing with the distance from it, so that the line search backs off."""
+            x_good, _ = state["good"]
+            dx = np.asarray(x) - x_good
+            scale = abs(good_value) + 1.0
+            if grad.size:
+                grad[:] = 2.0 * scale * dx
+            return good_value + scale * (1.0 + float(dx @ dx))
+
         def f(x, grad):
             p = ev(x)
-            if not p.ok:
-                record(x, p)
-                raise nlopt.ForcedStop(p.reason)
             record(x, p)
+            if not p.ok:
+                state["failures"] += 1
+                if state["good"] is None or state["failures"] > MAX_FAILED_ITERATES:
+                    raise nlopt.ForcedStop(p.reason)
+                return step_back(x, grad, sign * state["good"][1].metrics[objective])
+            state["good"], state["failures"] = (np.array(x), p), 0
             if grad.size:
                 grad[:] = sign * p.gradient[objective]
             return sign * p.metrics[objective]
@@ -291,7 +307,9 @@ def optimize(concept, objective: str, sense: str, variables: Sequence[Variable],
             def g(x, grad, c=c):
                 p = ev(x)
                 if not p.ok:
-                    raise nlopt.ForcedStop(p.reason)
+                    if state["good"] is None:
+                        raise nlopt.ForcedStop(p.reason)
+                    return step_back(x, grad, max(c.violation(state["good"][1].metrics[c.metric]), 0.0))
                 if grad.size:
                     grad[:] = p.gradient[c.metric] * (-1.0 if c.sense == ">=" else 1.0)
                 return c.violation(p.metrics[c.metric])

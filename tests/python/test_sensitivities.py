@@ -83,3 +83,18 @@ def test_dataframe_and_degenerate_active_set_reported():
     assert "cylinder.limits" in sens.reason and "weakly active" in sens.reason
     assert math.isnan(sens.get("F_hold_N", "pressure_MPa"))
     assert s_max > L - L_R
+
+
+def test_cli_solve_sensitivities_json(capsys):
+    from orthograsp.cli import main
+
+    assert main(["solve", "exemplary", "--sensitivities", "--json"]) == 0
+    import json
+
+    out = json.loads(capsys.readouterr().out)
+    s = out["sensitivities"]
+    assert s["valid"] and set(s["parameters"]) == set(exemplary().parameters)
+    d = s["d_metric_d_parameter"]
+    assert d["F_pull_N"]["pull_friction_coefficient"] == pytest.approx(out["F_hold_N"], rel=1e-6)
+    assert all(p in s["active_set_margin"] for p in s["parameters"])
+    assert main(["solve", "exemplary", "--model", "dynamic", "--sensitivities"]) == 1
