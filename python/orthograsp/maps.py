@@ -92,7 +92,7 @@ def map_points(concept, grids: Sequence[Grid], jobs: int = 1) -> List[Dict[str, 
         return list(pool.map(lambda t: _point(concept, ga.name, t[0], gb.name, t[1]), tasks))
 
 
-def draw_map(rows: List[Dict[str, Any]], grids: Sequence[Grid], path: Path, title: str = "") -> None:
+def draw_map(rows: List[Dict[str, Any]], grids: Sequence[Grid], path: Path, title: str = "", dpi: int = 100) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -151,7 +151,7 @@ def draw_map(rows: List[Dict[str, Any]], grids: Sequence[Grid], path: Path, titl
         ax.set_ylabel(gb.name)
     fig.suptitle(title or f"static grasp over {ga.name} x {gb.name} (grey dots: no grasp)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
 
 
