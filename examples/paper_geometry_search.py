@@ -19,10 +19,11 @@ Method: a search concept = the exemplary file with the assumed numbers turned in
 parameters (make_search_concept); a penalty P = sum of squared, scaled violations of the
 criteria above (0 when all hold); stage 1 screens a Latin hypercube of the box (each
 design: the nine static cases, the first solved cold, the others warm from their
-neighbour); stage 2 refines the best screened designs with NLopt (MMA) on P, its gradient
-from the sensitivities (orthograsp.sensitivities, implicit function theorem) of the nine
-equilibria, chained through P. Writes OUT/search.csv (every design), OUT/best.json and, for
-the best design, OUT/study/ (results.csv, fig4.png, REPORT.md).
+neighbour); stage 2 refines the best screened designs (and the best one meeting each of
+findings 2, 3 and 4) locally with NLopt: BOBYQA (derivative-free; the default), or SLSQP on
+P with its gradient from the sensitivities (orthograsp.sensitivities) of the nine
+equilibria, chained through P. Writes OUT/search.csv (every design), OUT/best.json and,
+for the best design, OUT/best_concept.toml and OUT/study/ (results.csv, fig4.png, REPORT.md).
 
     python examples/paper_geometry_search.py --out results/paper_search [--screen 120] [--refine 3]
 """
@@ -70,6 +71,8 @@ F_RANGE = (44.0, 69.0)            # N, the paper's model range (static 44-68, dy
 IP_MAX_N, RATIO_ZERO = 0.5, 0.05  # finding 3's criteria (as in the study's REPORT.md)
 RISE_MARGIN = 0.002               # finding 4: a rise of at least this much (torque ratio)
 F_MARGIN = 0.1                    # finding 2: L_T = 50 better by at least 0.1 N
+INITIAL_STEP = 0.03               # refinement's first step, fraction of each range (the penalty has kinks
+                                  # where contacts open or the selected equilibrium changes)
 
 # (text in exemplary.toml, replacement) - each must occur exactly once
 _EDITS = [
@@ -228,8 +231,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", default="results/paper_search")
     ap.add_argument("--screen", type=int, default=120, help="Latin-hypercube designs screened")
-    ap.add_argument("--refine", type=int, default=3, help="best screened designs refined with MMA")
-    ap.add_argument("--iterations", type=int, default=25, help="MMA evaluations per refinement")
+    ap.add_argument("--refine", type=int, default=3, help="best screened designs refined locally")
+    ap.add_argument("--local", choices=("bobyqa", "slsqp"), default="bobyqa", help="local method (see refine)")
+    ap.add_argument("--iterations", type=int, default=40, help="evaluations per refinement")
+    ap.add_argument("--reuse-screen", action="store_true", help="take the screen from OUT/search.csv")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
@@ -251,22 +256,42 @@ def main(argv=None) -> int:
         s = summary(cases, g)
         return {"design": i, "stage": "screen", **vals, "penalty": s["penalty"], **{f"met_{k}": v for k, v in
                 s["met"].items()}, "IP_40_60_N": s["IP_40_60_N"], "failed": ""}
+    if args.reuse_screen:
+        import pandas as pd
+
+        old = pd.read_csv(out / "search.csv")
+        records = [{k: v for k, v in r.items() if not (isinstance(v, float) and math.isnan(v))}
+                   for r in old[old.stage == "screen"].to_dict("records")]
+        for r in records:
+            r["penalty"] = float(r["penalty"])
+        designs = records
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for k, r in enumerate(pool.map(screen, enumerate(designs))):
+        for k, r in enumerate(pool.map(screen, enumerate(designs if not args.reuse_screen else []))):
             records.append(r)
             if k % 10 == 0:
                 best = min(records, key=lambda r: r["penalty"])
                 print(f"screened {k + 1}/{len(designs)} ({time.perf_counter() - t0:.0f} s): best penalty "
                       f"{best['penalty']:.4g} (design {best['design']})", flush=True)
     t_screen = time.perf_counter() - t0
+    import pandas as pd
+
+    pd.DataFrame(records).to_csv(out / "search.csv", index=False)  # the screen, in case refinement is stopped
+    ranked = sorted([r for r in records if math.isfinite(r["penalty"])], key=lambda r: r["penalty"])
+    if ranked:
+        cases, _ = solve_design(concept, {k: ranked[0][k] for k in RANGES})
+        if cases is not None:
+            print("best screened design, criteria violated:", json.dumps(summary(cases, criteria(cases))["violated"],
+                                                                     indent=1), flush=True)
 
     import nlopt
 
-    ranked = sorted([r for r in records if math.isfinite(r["penalty"])], key=lambda r: r["penalty"])
-    refined = []
-    for r in ranked[:args.refine]:
+    span = np.array([hi - lo for lo, hi in RANGES.values()])
+
+    def refine(r):
+        """Local search from a screened design: SLSQP on P with the sensitivities' gradient
+        (--local slsqp), or BOBYQA without derivatives (--local bobyqa, the default: P has
+        jumps where a contact opens or the warm chain lands on another equilibrium)."""
         x0 = np.array([(r[k] - lo) / (hi - lo) for k, (lo, hi) in RANGES.items()])
-        span = np.array([hi - lo for lo, hi in RANGES.values()])
         best = {"P": r["penalty"], "x": x0}
 
         def f(x, grad, start=r["design"]):
@@ -274,7 +299,9 @@ def main(argv=None) -> int:
             cases, why = solve_design(concept, vals, with_gradient=grad.size > 0)
             if cases is None:
                 records.append({"design": start, "stage": "refine", **vals, "penalty": math.inf, "failed": why})
-                raise nlopt.ForcedStop(why)
+                if grad.size:
+                    raise nlopt.ForcedStop(why)
+                return 1e3  # no grasp somewhere in the study: far worse than any solved design
             g = criteria(cases)
             P = penalty(g)
             records.append({"design": start, "stage": "refine", **vals, "penalty": P, **{f"met_{k}": v for k, v in
@@ -282,13 +309,16 @@ def main(argv=None) -> int:
             if grad.size:
                 dP = penalty_gradient(cases, g)
                 if dP is None:
-                    raise nlopt.ForcedStop("degenerate active set: no gradient")
+                    bad = [f"{k[0]:g}/{k[1]:g}: {c['sens'].reason}" for k, c in cases.items() if not c["sens"].valid]
+                    raise nlopt.ForcedStop("degenerate active set, no gradient: " + "; ".join(bad))
                 grad[:] = dP * span
             if P < best["P"]:
                 best.update(P=P, x=np.array(x))
             print(f"  refine design {start}: P = {P:.5g}", flush=True)
             return P
-        opt = nlopt.opt(nlopt.LD_MMA, len(RANGES))
+        alg = nlopt.LD_SLSQP if args.local == "slsqp" else nlopt.LN_BOBYQA
+        opt = nlopt.opt(alg, len(RANGES))
+        opt.set_initial_step(INITIAL_STEP)
         opt.set_lower_bounds(np.zeros(len(RANGES)))
         opt.set_upper_bounds(np.ones(len(RANGES)))
         opt.set_min_objective(f)
@@ -297,13 +327,22 @@ def main(argv=None) -> int:
         opt.set_ftol_abs(1e-8)
         try:
             opt.optimize(x0)
-            outcome = str(opt.last_optimize_result())
+            outcome = {1: "success", 2: "P = 0 reached", 3: "ftol reached", 4: "xtol reached",
+                       5: "maxeval reached"}.get(opt.last_optimize_result(), str(opt.last_optimize_result()))
         except (nlopt.ForcedStop, RuntimeError, ValueError) as exc:
             outcome = f"stopped: {exc}"
-        refined.append({"design": r["design"], "penalty": best["P"], "x": best["x"], "outcome": outcome})
-    t_total = time.perf_counter() - t0
+        print(f"  refinement of design {r['design']}: {outcome}, P {r['penalty']:.4g} -> {best['P']:.4g}", flush=True)
+        return {"design": r["design"], "start_penalty": r["penalty"], "penalty": best["P"], "x": best["x"],
+                "outcome": outcome, "method": args.local}
 
-    import pandas as pd
+    chosen = ranked[:args.refine]
+    for finding in ("met_3", "met_4", "met_2"):  # also the best design meeting each hard finding
+        extra = next((r for r in ranked if r.get(finding) in (True, "True")), None)
+        if extra is not None and extra["design"] not in [c["design"] for c in chosen]:
+            chosen.append(extra)
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        refined = list(pool.map(refine, chosen))
+    t_total = time.perf_counter() - t0
 
     pd.DataFrame(records).to_csv(out / "search.csv", index=False)
     winner = min(refined, key=lambda r: r["penalty"]) if refined else None
