@@ -28,6 +28,7 @@ from . import _core
 
 __all__ = ["Variable", "Constraint", "parse_vary", "parse_constraint", "optimize", "OptimizationError", "warm_static_solve"]
 
+AT_BOUND = 1e-6  # a parameter within this fraction of its range from a bound is reported "at" it
 MAX_FAILED_ITERATES = 5  # consecutive failed iterates (stepped back from) before a start ends
 ALGORITHMS = {"slsqp": "LD_SLSQP", "mma": "LD_MMA", "ccsaq": "LD_CCSAQ"}
 
@@ -379,8 +380,8 @@ def _optimum_record(concept, ev, win, objective, sense, variables, constraints, 
                       "value": best_point.metrics[objective]},
         "parameters": values,
         "box": {v.name: [v.lower, v.upper] for v in variables},
-        "at_bound": {v.name: ("lower" if abs(values[v.name] - v.lower) <= 1e-9 * (v.upper - v.lower) else
-                              "upper" if abs(values[v.name] - v.upper) <= 1e-9 * (v.upper - v.lower) else "")
+        "at_bound": {v.name: ("lower" if abs(values[v.name] - v.lower) <= AT_BOUND * (v.upper - v.lower) else
+                              "upper" if abs(values[v.name] - v.upper) <= AT_BOUND * (v.upper - v.lower) else "")
                      for v in variables},
         "constraints": [{"constraint": c.text(), "value": best_point.metrics[c.metric],
                          "satisfied": c.violation(best_point.metrics[c.metric]) <= _constraint_tolerance(c),
