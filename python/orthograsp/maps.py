@@ -59,20 +59,22 @@ def parse_grid(item: str) -> Grid:
 
 def _point(concept, a: str, va: float, b: str, vb: float) -> Dict[str, Any]:
     from .concepts import ConceptError, build
-    from .solve import solve_static
+    from .engine import evaluate
 
     row: Dict[str, Any] = {a: va, b: vb}
     try:
-        res = solve_static(build(concept.with_overrides({a: va, b: vb}), "static"))
+        res = evaluate(build(concept.with_overrides({a: va, b: vb}), "static"), "static")
     except (ConceptError, ValueError) as exc:  # impossible geometry at this design
         row.update(status="not buildable", reason=" ".join(str(exc).split()))
         return row
     row.update(status=res.status, reason=res.reason if not res.success else "")
     if res.success:
         m = res.metrics
-        row.update(F_hold_N=m.F_hold_N, torque_ratio=m.torque_ratio, touching="+".join(m.touching),
+        row.update(F_hold_N=m.F_hold_N, torque_ratio=m.torque_ratio if m.torque_ratio is not None else math.nan,
+                   touching="+".join(m.touching),
                    stability_min_eigenvalue=res.stability["min_eigenvalue"] if res.stability else math.nan,
-                   stable=bool(res.stability and res.stability["stable"]), cylinder_length_mm=m.cylinder_length_mm)
+                   stable=bool(res.stability and res.stability["stable"]),
+                   cylinder_length_mm=m.cylinder_length_mm if m.cylinder_length_mm is not None else math.nan)
     return row
 
 

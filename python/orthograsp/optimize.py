@@ -25,6 +25,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _core
+from .engine import STATIC_TIME
 
 __all__ = ["Variable", "Constraint", "parse_vary", "parse_constraint", "optimize", "OptimizationError", "warm_static_solve"]
 
@@ -122,9 +123,9 @@ class _Evaluator:
 
     def _evaluate(self, values: Dict[str, float]) -> Point:
         from .concepts import ConceptError, build
-        from .metrics import grasp_metrics
+        from .engine import _grasp_dict
         from .sensitivities import compute_sensitivities
-        from .solve import static_options
+        from .engine import static_options
 
         try:
             concept = self.concept.with_overrides(values)
@@ -140,8 +141,8 @@ class _Evaluator:
         self.previous_q = q
         fixed = static_options(built).fixed_coordinates
         sens = compute_sensitivities(concept, q, [v.name for v in self.variables], fixed_coordinates=fixed)
-        gm = grasp_metrics(built.rc, built.model, q)
-        p = Point(values, True, "", q=q, solve=how, sensitivities=sens, touching="+".join(gm.touching),
+        touching = _grasp_dict(_core.evaluate_grasp(built.model, STATIC_TIME, q))["touching"]
+        p = Point(values, True, "", q=q, solve=how, sensitivities=sens, touching="+".join(touching),
                   solve_time_s=wall)
         p.metrics = dict(sens.metric_values)
         missing = [m for m in self.needed if m not in p.metrics]
@@ -182,8 +183,9 @@ class _Evaluator:
 
 def warm_static_solve(built, previous_q: Optional[np.ndarray]) -> Tuple[Optional[np.ndarray], str, str]:
     """(q, 'warm'|'cold'|'warm->cold', reason). Warm: one solve from the neighbouring design's
-    equilibrium, no continuation; accepted when it converges, holds the object and is stable."""
-    from .solve import solve_static, static_options, validity
+    equilibrium, no continuation; accepted when it converges, the kernel's grasp rule holds
+    and it is stable. Cold: the concept's full multistart (engine.evaluate)."""
+    from .engine import evaluate, static_options
 
     how = "cold"
     if previous_q is not None:
@@ -191,12 +193,12 @@ def warm_static_solve(built, previous_q: Optional[np.ndarray]) -> Tuple[Optional
         opts.stiffness_stages = []
         try:
             res = _core.StaticSolver(built.model, opts).solve(previous_q)
-            if res.status == "converged" and res.stability.stable and validity(built, np.asarray(res.q))["valid"]:
+            if res.status == "converged" and res.stability.stable and res.grasp.holds:
                 return np.asarray(res.q), "warm", ""
         except (RuntimeError, ValueError):
             pass
         how = "warm->cold"
-    res = solve_static(built)
+    res = evaluate(built, "static")
     if not res.success:
         return None, how, f"{res.status}: {res.reason}"
     return np.asarray(res.q), how, ""
@@ -348,26 +350,26 @@ def optimize(concept, objective: str, sense: str, variables: Sequence[Variable],
 
 def _optimum_record(concept, ev, win, objective, sense, variables, constraints, finals, wall, algorithm):
     from .concepts import build
-    from .solve import solve_static
+    from .engine import _grasp_dict, evaluate, static_options
+    from .metrics import grasp_metrics
+    from .sensitivities import compute_sensitivities
 
     best_point = ev(win["_x"])
     values = best_point.values
     c_opt = concept.with_overrides(values)
-    cold = solve_static(build(c_opt, "static"))
+    cold = evaluate(c_opt, "static")
     same = cold.success and float(np.max(np.abs(np.asarray(cold.q) - best_point.q))) <= 1e-6
     case = cold if same else None
-    from .sensitivities import compute_sensitivities
-    from .solve import static_options
-
     q = best_point.q
     built = build(c_opt, "static")
     sens_all = compute_sensitivities(c_opt, q, fixed_coordinates=static_options(built).fixed_coordinates)
-    from .metrics import grasp_metrics
-
-    gm = grasp_metrics(built.rc, built.model, q)
-    metrics = {"F_hold_N": gm.F_hold_N, "F_hold_finger_N": gm.F_hold_finger_N, "F_pull_N": gm.F_pull_N,
-               "torque_ratio": gm.torque_ratio, "contacts": "+".join(gm.touching),
-               "cylinder_length_mm": gm.cylinder_length_mm}
+    grasp = _grasp_dict(_core.evaluate_grasp(built.model, STATIC_TIME, q))
+    gm = grasp_metrics(built.rc, built.model, q, grasp, STATIC_TIME)
+    # the study's metric columns (CaseResult.row()) at the optimum's equilibrium, then the rest
+    metrics = {k: v for k, v in best_point.metrics.items() if not k.startswith(("F_N_", "angle_"))}
+    metrics["touching"] = "+".join(gm.touching)
+    if gm.actuator_force_N is not None:
+        metrics["actuator_force_N"] = gm.actuator_force_N
     metrics.update({k: v for k, v in best_point.metrics.items() if k not in metrics})
     note = ("the cold multistart at the optimum selects the same equilibrium" if same else
             ("the cold multistart at the optimum selects another equilibrium (F_hold "

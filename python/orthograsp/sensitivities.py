@@ -39,7 +39,7 @@ from . import _core
 
 __all__ = ["Sensitivities", "compute_sensitivities", "sensitivities", "metric_names", "metric_vector"]
 
-_T_STATIC = 1e9  # the static model's "t = infinity" (holds released, actuators at their final value)
+from .engine import STATIC_TIME as _T_STATIC  # noqa: E402  (holds released, actuators at their final value)
 _P_RELATIVE_STEP = 1e-6  # dR/dp at the fixed state: h = 1e-6 max(|p|, 1)
 _TANGENT_RELATIVE_STEP = 1e-4  # metrics along the equilibrium's tangent: h = 1e-4 max(|p|, 1)
 _WEAK_MULTIPLIER = 1e-6  # an active inequality's force below this x max generalized force: weakly active
@@ -100,21 +100,37 @@ class Sensitivities:
 
 # ---- metrics as functions of (model, q) ------------------------------------------------
 def metric_names(rc) -> List[str]:
-    """The metrics differentiated: the study's columns, each contact's normal force and
-    each revolute joint's reported angle."""
-    names = ["F_hold_N", "F_hold_finger_N", "F_pull_N", "torque_ratio", "cylinder_length_mm"]
+    """The metrics differentiated: the study's metric columns the concept declares
+    (CaseResult.row()), each contact's normal force and each revolute joint's angle."""
+    ro = rc.roles
+    names = ["F_hold_N"] + [f"F_hold_{g}_N" for g in rc.grasp.groups]
+    if ro.pull_friction_coefficient is not None:
+        names.append("F_pull_N")
+    if ro.has_torque_ratio:
+        names.append("torque_ratio")
+    if ro.stroke_joint:
+        names.append("cylinder_length_mm")
     names += [f"F_N_{c}_N" for c in rc.contacts]
     names += [f"angle_{j}_deg" for j, jt in rc.joints.items() if jt.type == "revolute"]
     return names
 
 
 def metric_vector(rc, model, q: np.ndarray) -> np.ndarray:
-    """The values of metric_names(rc) at q (the same formulas as metrics.grasp_metrics)."""
+    """The values of metric_names(rc) at q (the engine's metrics.grasp_metrics, with the
+    kernel's grasp evaluation at the same state)."""
+    from .engine import _grasp_dict
     from .metrics import grasp_metrics
 
-    g = grasp_metrics(rc, model, q, touch_threshold=math.inf)
+    g = grasp_metrics(rc, model, q, _grasp_dict(_core.evaluate_grasp(model, _T_STATIC, q)), _T_STATIC)
     forces = {c["element"]: c["normal_force_N"] for c in g.contacts}
-    out = [g.F_hold_N, g.F_hold_finger_N, g.F_pull_N, g.torque_ratio, g.cylinder_length_mm]
+    ro = rc.roles
+    out = [g.F_hold_N] + [g.F_hold_groups_N[k] for k in rc.grasp.groups]
+    if ro.pull_friction_coefficient is not None:
+        out.append(g.F_pull_N)
+    if ro.has_torque_ratio:
+        out.append(g.torque_ratio)
+    if ro.stroke_joint:
+        out.append(g.cylinder_length_mm)
     out += [forces[c] for c in rc.contacts]
     out += [g.joint_angles_deg[j] for j, jt in rc.joints.items() if jt.type == "revolute"]
     return np.array(out, dtype=float)
@@ -405,15 +421,15 @@ def sensitivities(concept="exemplary", parameters: Optional[Sequence[str]] = Non
 
 
 def _sensitivities_of(concept, parameters, overrides, result) -> Sensitivities:
-    from .concepts import Concept, build, load_concept
-    from .solve import solve_static, static_options
+    from .concepts import Concept, load_concept
+    from .engine import evaluate, static_options
 
     if not isinstance(concept, Concept):
         concept = load_concept(concept, overrides)
     elif overrides:
         concept = concept.with_overrides(overrides)
     if result is None:
-        result = solve_static(build(concept, "static"))
+        result = evaluate(concept, "static")
     if not result.success or result.q is None:
         raise ValueError(f"no static equilibrium to differentiate: {result.status} ({result.reason})")
     fixed = list(static_options(result.built).fixed_coordinates) if result.built is not None else None

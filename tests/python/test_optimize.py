@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 
 from orthograsp.cli import main
-from orthograsp.concepts import build, load_concept
+from orthograsp.concepts import load_concept
 from orthograsp.optimize import Constraint, OptimizationError, Variable, optimize, parse_constraint, parse_vary
-from orthograsp.solve import solve_static
+from orthograsp.engine import evaluate
 
 LEVER = Path(__file__).parent / "data" / "twin_lever.toml"
 
@@ -28,7 +28,7 @@ def test_constrained_maximum_is_reached_exactly(tmp_path):
     assert res["metrics"]["F_hold_N"] == pytest.approx(0.6 / mu, rel=1e-6)
     assert res["constraints"][0]["active"] and res["constraints"][0]["satisfied"]
     assert set(res["parameters"]) == {"pressure_MPa", "tilt_deg"}
-    for key in ("F_hold_N", "F_pull_N", "torque_ratio", "cylinder_length_mm", "contacts"):
+    for key in ("F_hold_N", "F_pull_N", "torque_ratio", "touching", "actuator_force_N"):
         assert key in res["metrics"]
     assert res["sensitivities"]["valid"]
     assert "pressure_MPa" in res["sensitivities"]["d_metric_d_parameter"]["F_hold_N"]
@@ -44,7 +44,7 @@ def test_symmetric_minimum_and_bound():
     concept = load_concept(LEVER)
     res = optimize(concept, "F_hold_N", "min", [Variable("tilt_deg", -5.0, 8.0), Variable("pressure_MPa", 0.45, 0.8)],
                    starts=2, ftol=0.0, xtol=1e-10)
-    exact = solve_static(build(concept.with_overrides(tilt_deg=0.0, pressure_MPa=0.45), "static"))
+    exact = evaluate(concept.with_overrides(tilt_deg=0.0, pressure_MPa=0.45), "static")
     assert res["parameters"]["pressure_MPa"] == pytest.approx(0.45, abs=1e-9)
     assert res["at_bound"]["pressure_MPa"] == "lower"
     # F_hold is flat in the tilt (F'' ~ 1e-3 N/deg^2): the objective pins the value, the

@@ -8,7 +8,7 @@ import pytest
 import orthograsp as og
 from orthograsp.concepts import build, exemplary
 from orthograsp.sensitivities import compute_sensitivities, metric_vector
-from orthograsp.solve import solve_static, static_options
+from orthograsp.engine import evaluate, static_options
 
 # 14 parameters that shape the static equilibrium (geometry, drive, springs, object)
 PARAMETERS = ["L_T_mm", "B_T_mm", "H_T_mm", "L_B_mm", "pressure_MPa", "k_finger", "k_thumb", "beta0_deg",
@@ -33,7 +33,7 @@ def _resolve(concept, q_guess):
 @pytest.mark.parametrize("design", DESIGNS, ids=lambda d: f"L_T={d['L_T_mm']:g},D={d['D_obj_mm']:g}")
 def test_sensitivities_match_resolved_finite_differences(design):
     concept = exemplary(**design)
-    res = solve_static(build(concept, "static"))
+    res = evaluate(concept, "static")
     assert res.success
     sens = compute_sensitivities(concept, res.q, PARAMETERS)
     assert sens.valid, sens.reason
@@ -60,7 +60,7 @@ def test_sensitivities_match_resolved_finite_differences(design):
 
 def test_dataframe_and_degenerate_active_set_reported():
     concept = exemplary()
-    res = solve_static(build(concept, "static"))
+    res = evaluate(concept, "static")
     df = og.sensitivities(concept, ["pressure_MPa", "k_finger"], result=res)
     assert list(df.columns) == ["pressure_MPa", "k_finger"]
     assert {"F_hold_N", "F_pull_N", "torque_ratio", "cylinder_length_mm", "F_N_PP_N", "angle_mcp_deg"} <= set(df.index)
