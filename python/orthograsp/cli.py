@@ -138,6 +138,7 @@ def _cmd_study(args) -> int:
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
     models = [m.strip() for m in args.models.split(",") if m.strip()]
+    _check_out(args.out, directory=True)
     concept = load_concept(args.concept)
     application = paper.PaperStudy() if paper.applies_to(concept) else None
     _use_agg()
@@ -169,8 +170,8 @@ def _cmd_solve(args) -> int:
 
     if args.sensitivities and args.model != "static":
         raise CliError("--sensitivities needs --model static")
-    if args.out and not args.out.lower().endswith(".png"):
-        raise CliError(f"--out {args.out}: expected a .png file")
+    if args.out:
+        _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
     res = evaluate(build(concept, args.model), args.model)
     if args.model == "dynamic" and res.success and not args.no_reference:
@@ -213,6 +214,16 @@ def _format_sensitivities(sens) -> str:
     return "\n".join(lines)
 
 
+def _check_out(path: str, directory: bool = False) -> None:
+    """--out checked before anything is solved (format, directory, permissions)."""
+    from .output_paths import OutputPathError, check_figure_path, check_output_directory
+
+    try:
+        check_output_directory(path) if directory else check_figure_path(path)
+    except OutputPathError as exc:
+        raise CliError(str(exc)) from None
+
+
 def _summary(res) -> str:
     m = res.metrics
     lines = [f"{res.model}: {res.status} ({res.reason}) in {res.solve_time_s:.3f} s"]
@@ -249,6 +260,7 @@ def _cmd_optimize(args) -> int:
     from .concepts import load_concept
     from .optimize import OptimizationError, optimize, parse_constraint, parse_vary
 
+    _check_out(args.out, directory=True)
     try:
         variables = [parse_vary(v) for v in args.vary]
         constraints = [parse_constraint(c) for c in args.constraint or []]
@@ -277,6 +289,7 @@ def _cmd_map(args) -> int:
     from .concepts import load_concept
     from .maps import MapError, parse_grid, run_map
 
+    _check_out(str(Path(args.out).parent), directory=True)
     try:
         grids = [parse_grid(g) for g in args.grid]
         concept = load_concept(args.concept, parse_sets(args.set))
@@ -301,6 +314,7 @@ def _cmd_sweep(args) -> int:
         raise CliError("sweep: --sample needs --seed S (the same seed gives the same cases)")
     if args.ranges and args.sample is None:
         raise CliError("sweep: --range goes with --sample N")
+    _check_out(args.out, directory=True)
     try:
         grid = parse_grid(args.grid) if args.grid else None
         ranges = parse_range(args.ranges or []) if args.sample is not None else None
@@ -336,6 +350,7 @@ def _cmd_compare(args) -> int:
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     if args.jobs < 1:
         raise CliError("--jobs must be >= 1")
+    _check_out(args.out, directory=True)
     try:
         grids = parse_compare_grid(args.grid)
         table = compare(args.concepts, grids=grids, models=models, out=Path(args.out), jobs=args.jobs,
@@ -355,8 +370,7 @@ def _cmd_show(args) -> int:
     from .concepts import build, load_concept
     from .figures import save_configuration
 
-    if not args.out.lower().endswith(".png"):
-        raise CliError(f"--out {args.out}: expected a .png file")
+    _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
     built = build(concept, args.model)
     _use_agg()
