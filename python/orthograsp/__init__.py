@@ -23,4 +23,6 @@ from .engine import CaseResult, Flag, FlagKind, evaluate  # noqa: E402
 
 from .sweep import sweep  # noqa: E402  (the function; the module: from orthograsp.sweep import ...)
 
+from .sensitivities import sensitivities  # noqa: E402  (pandas is imported only when called)
+
 __version__ = "0.1.0"

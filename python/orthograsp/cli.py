@@ -1,4 +1,4 @@
-"""The `orthograsp` command line: study, solve, show, sweep, concepts, compare.
+"""The `orthograsp` command line: study, solve, show, sweep, concepts, compare, optimize, map.
 
 Errors (bad file, unknown parameter, impossible geometry, solver failure) end with exit
 status 1 (2 for usage errors) and a one-line message on stderr; `--debug` shows the
@@ -58,9 +58,34 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
                    help="static multistart: fast (default) or exhaustive (every start; the reference)")
     v.add_argument("--out", help="also draw the equilibrium into this PNG file")
+    v.add_argument("--sensitivities", action="store_true",
+                   help="static model: add d(metric)/d(parameter) for every parameter (implicit function theorem "
+                        "at the equilibrium; see orthograsp.sensitivities)")
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
                         "'not the static grasp' flag")
+
+    o = sub.add_parser("optimize", help="gradient-based design optimisation of the static grasp (NLopt, "
+                                        "fed with the sensitivities)")
+    o.add_argument("concept")
+    goal = o.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--maximize", metavar="METRIC", help="e.g. F_hold_N")
+    goal.add_argument("--minimize", metavar="METRIC")
+    o.add_argument("--vary", action="append", required=True, metavar="NAME=LO:HI", help="a parameter and its box")
+    o.add_argument("--constraint", action="append", metavar="METRIC>=V", help="'METRIC>=V' or 'METRIC<=V'")
+    o.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter overrides")
+    o.add_argument("--starts", type=int, default=1, help="optimiser starts over the box (default 1)")
+    o.add_argument("--algorithm", choices=("slsqp", "mma", "ccsaq"), default="slsqp")
+    o.add_argument("--max-evaluations", type=int, default=60, help="per start (default 60)")
+    o.add_argument("--out", required=True, help="directory for optimum.json, history.csv, optimum.png")
+
+    m = sub.add_parser("map", help="F_hold, torque ratio, stability margin and contact set over a 2-D design grid")
+    m.add_argument("concept")
+    m.add_argument("--grid", action="append", required=True, metavar="NAME=LO:HI:N",
+                   help="a parameter's grid (exactly two; N values from LO to HI)")
+    m.add_argument("--set", action="append", metavar="NAME=VALUE")
+    m.add_argument("--out", default="map", help="output stem: STEM.png and STEM.csv (default map)")
+    m.add_argument("--jobs", type=int, default=1, help="grid points solved in parallel threads")
 
     g = sub.add_parser("sweep", help="solve a concept over a grid or a random sample of its parameters",
                        description="Sweep any named parameters of a concept. Writes DIR/results.csv (row by row; "
@@ -158,6 +183,8 @@ def _cmd_solve(args) -> int:
     from .concepts import build, load_concept
     from .engine import compare_with_static, evaluate, static_reference
 
+    if args.sensitivities and args.model != "static":
+        raise CliError("--sensitivities needs --model static")
     if args.out:
         _check_out(args.out)
     concept = load_concept(args.concept, parse_sets(args.set))
@@ -173,14 +200,35 @@ def _cmd_solve(args) -> int:
         from .sheets import save_state
         save_state(res.built, res.q, args.out, title=f"{concept.name}, {args.model}: {res.status}",
                    t=res.time if math.isfinite(res.time) else 1e9, interfaces=interfaces_json(res.interfaces))
+    sens = None
+    if args.sensitivities and res.success:
+        from .engine import static_options
+        from .sensitivities import compute_sensitivities
+        sens = compute_sensitivities(concept, res.q, fixed_coordinates=static_options(res.built).fixed_coordinates)
     if args.json:
-        print(json.dumps(res.to_json(), indent=1, allow_nan=False, default=_json_default))
+        out = res.to_json()
+        if sens is not None:
+            out["sensitivities"] = sens.to_json()
+        print(json.dumps(out, indent=1, allow_nan=False, default=_json_default))
     else:
         print(_summary(res))
+        if sens is not None:
+            print(_format_sensitivities(sens))
     if not res.success:
         print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1
     return 0
+
+
+def _format_sensitivities(sens) -> str:
+    if not sens.valid:
+        return f"  sensitivities: not given: {sens.reason}"
+    rows = [r for r in ("F_hold_N", "torque_ratio", "cylinder_length_mm") if r in sens.metrics]
+    lines = ["  sensitivities (per unit of the parameter)   " + "  ".join(f"{r:>18}" for r in rows) + "   margin"]
+    for p in sens.parameters:
+        vals = "  ".join(f"{sens.get(r, p):>18.6g}" for r in rows)
+        lines.append(f"    {p:<40} {vals}   {sens.margin[p]:.3g} ({sens.margin_event[p]})")
+    return "\n".join(lines)
 
 
 def _check_out(path: str, directory: bool = False) -> None:
@@ -225,6 +273,53 @@ def _json_default(x):
     except ImportError:  # pragma: no cover
         pass
     raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def _cmd_optimize(args) -> int:
+    from .concepts import load_concept
+    from .optimize import OptimizationError, optimize, parse_constraint, parse_vary
+
+    _check_out(args.out, directory=True)
+    try:
+        variables = [parse_vary(v) for v in args.vary]
+        constraints = [parse_constraint(c) for c in args.constraint or []]
+        concept = load_concept(args.concept, parse_sets(args.set))
+        sense, metric = ("max", args.maximize) if args.maximize else ("min", args.minimize)
+
+        def show(row):
+            print(f"  start {row['start']} #{row['evaluation']:>3}: {metric} = {row['objective']:.8g}  "
+                  + ", ".join(f"{v.name}={row[v.name]:.6g}" for v in variables) + f"  ({row['solve']})"
+                  + ("" if row["ok"] else f"  FAILED: {row['reason']}"), flush=True)
+        result = optimize(concept, metric, sense, variables, constraints, starts=args.starts, out=Path(args.out),
+                          algorithm=args.algorithm, max_evaluations=args.max_evaluations, progress=show)
+    except OptimizationError as exc:
+        raise CliError(str(exc)) from None
+    print(f"optimum: {metric} = {result['objective']['value']:.8g} at "
+          + ", ".join(f"{k} = {v:.6g}" for k, v in result["parameters"].items())
+          + f" ({result['evaluations']} evaluations, {result['time_s']:.1f} s)")
+    for c in result["constraints"]:
+        print(f"  {c['constraint']}: {c['value']:.6g} ({'active' if c['active'] else 'inactive'})")
+    print(f"  {result['equilibrium']['cold_check']}")
+    print(f"written: {args.out}/optimum.json, history.csv, optimum.png")
+    return 0
+
+
+def _cmd_map(args) -> int:
+    from .concepts import load_concept
+    from .maps import MapError, parse_grid, run_map
+
+    _check_out(str(Path(args.out).parent), directory=True)
+    try:
+        grids = [parse_grid(g) for g in args.grid]
+        concept = load_concept(args.concept, parse_sets(args.set))
+        if args.jobs < 1:
+            raise CliError("--jobs must be >= 1")
+        res = run_map(concept, grids, Path(args.out), jobs=args.jobs)
+    except MapError as exc:
+        raise CliError(str(exc)) from None
+    print(f"{res['points']} points ({res['failed']} without a grasp) in {res['time_s']:.1f} s")
+    print(f"written: {res['png']}, {res['csv']}")
+    return 0
 
 
 def _cmd_sweep(args) -> int:
@@ -313,7 +408,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         handler = getattr(args, "handler", None) or {
             "study": _cmd_study, "solve": _cmd_solve, "show": _cmd_show, "sweep": _cmd_sweep,
-            "concepts": _cmd_concepts, "compare": _cmd_compare}[args.command]
+            "concepts": _cmd_concepts, "compare": _cmd_compare, "optimize": _cmd_optimize,
+            "map": _cmd_map}[args.command]
         return handler(args)
     except KeyboardInterrupt:
         print("orthograsp: interrupted (a study re-run on the same --out continues)", file=sys.stderr)
