@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "argument_checks.hpp"
 #include "bindings.hpp"
 #include "orthograsp/dynamic_solver.hpp"
 
@@ -30,60 +31,66 @@ std::string options_repr(const DynamicOptions& o) {
 }  // namespace
 
 void bind_dynamic(py::module_& m) {
-  py::class_<DynamicOptions>(m, "DynamicOptions",
-                             "Options of the dynamic solver (SI units). Checked when a DynamicSolver is built.")
-      .def(py::init<>())
-      .def_readwrite("rtol", &DynamicOptions::rtol, "relative tolerance of q and v")
-      .def_readwrite("atol_q", &DynamicOptions::atol_q, "absolute tolerance of q (m or rad)")
-      .def_readwrite("atol_v", &DynamicOptions::atol_v, "absolute tolerance of v (m/s or rad/s)")
-      .def_readwrite("atol_algebraic", &DynamicOptions::atol_algebraic,
+  CheckedScope(py::class_<DynamicOptions>(m, "DynamicOptions",
+                             "Options of the dynamic solver (SI units). Checked when a DynamicSolver is built."))
+      .def_init([]() { return DynamicOptions(); })
+      .def_field("DynamicOptions", "rtol", &DynamicOptions::rtol, "relative tolerance of q and v")
+      .def_field("DynamicOptions", "atol_q", &DynamicOptions::atol_q, "absolute tolerance of q (m or rad)")
+      .def_field("DynamicOptions", "atol_v", &DynamicOptions::atol_v, "absolute tolerance of v (m/s or rad/s)")
+      .def_field("DynamicOptions", "atol_algebraic", &DynamicOptions::atol_algebraic,
                      "absolute tolerance of the multipliers lambda and mu (looser than q, v)")
-      .def_readwrite("max_order", &DynamicOptions::max_order, "BDF order cap, 1..5")
-      .def_readwrite("max_step", &DynamicOptions::max_step, "s, 0 = unlimited")
-      .def_readwrite("initial_step", &DynamicOptions::initial_step, "s, 0 = IDA's estimate")
-      .def_readwrite("max_steps", &DynamicOptions::max_steps, "step budget of a run")
-      .def_readwrite("max_events", &DynamicOptions::max_events, "root-event budget of a run")
-      .def_readwrite("max_retries", &DynamicOptions::max_retries, "re-initialisations after IDA failures, over the run")
-      .def_readwrite("linear_solver", &DynamicOptions::linear_solver, "'dense' or 'klu'")
-      .def_readwrite("start_time", &DynamicOptions::start_time, "s")
-      .def_readwrite("t_end", &DynamicOptions::t_end, "s, time limit of solve()")
-      .def_readwrite("settle_kinetic_energy", &DynamicOptions::settle_kinetic_energy, "J")
-      .def_readwrite("settle_speed", &DynamicOptions::settle_speed, "max |v_i|, m/s or rad/s")
-      .def_readwrite("settle_acceleration", &DynamicOptions::settle_acceleration,
+      .def_field("DynamicOptions", "max_order", &DynamicOptions::max_order, "BDF order cap, 1..5")
+      .def_field("DynamicOptions", "max_step", &DynamicOptions::max_step, "s, 0 = unlimited")
+      .def_field("DynamicOptions", "initial_step", &DynamicOptions::initial_step, "s, 0 = IDA's estimate")
+      .def_field("DynamicOptions", "max_steps", &DynamicOptions::max_steps, "step budget of a run")
+      .def_field("DynamicOptions", "max_events", &DynamicOptions::max_events, "root-event budget of a run")
+      .def_field("DynamicOptions", "max_retries", &DynamicOptions::max_retries, "re-initialisations after IDA failures, over the run")
+      .def_field("DynamicOptions", "linear_solver", &DynamicOptions::linear_solver, "'dense' or 'klu'")
+      .def_field("DynamicOptions", "start_time", &DynamicOptions::start_time, "s")
+      .def_field("DynamicOptions", "t_end", &DynamicOptions::t_end, "s, time limit of solve()")
+      .def_field("DynamicOptions", "settle_kinetic_energy", &DynamicOptions::settle_kinetic_energy, "J")
+      .def_field("DynamicOptions", "settle_speed", &DynamicOptions::settle_speed, "max |v_i|, m/s or rad/s")
+      .def_field("DynamicOptions", "settle_acceleration", &DynamicOptions::settle_acceleration,
                      "max |v'_i|, m/s^2 or rad/s^2 (inf = not checked)")
-      .def_readwrite("settle_window", &DynamicOptions::settle_window, "s the criteria must hold")
-      .def_readwrite("settle_earliest", &DynamicOptions::settle_earliest,
+      .def_field("DynamicOptions", "settle_window", &DynamicOptions::settle_window, "s the criteria must hold")
+      .def_field("DynamicOptions", "settle_earliest", &DynamicOptions::settle_earliest,
                      "s; settling is not tested before this nor before the last switching time")
-      .def_readwrite("record_history", &DynamicOptions::record_history)
-      .def_readwrite("history_every", &DynamicOptions::history_every, "record every N-th step")
-      .def_readwrite("history_interval", &DynamicOptions::history_interval,
+      .def_field("DynamicOptions", "record_history", &DynamicOptions::record_history, "keep the trajectory in Result.history")
+      .def_field("DynamicOptions", "history_every", &DynamicOptions::history_every, "record every N-th step")
+      .def_field("DynamicOptions", "history_interval", &DynamicOptions::history_interval,
                      "s; > 0: sample at a fixed interval instead (interpolated)")
-      .def("validate", &DynamicOptions::validate, "Raises ValueError naming a bad field.")
-      .def("__repr__", &options_repr);
+      .def("validate", [](const DynamicOptions& o) { o.validate(); }, "Raises ValueError naming a bad field.")
+      .def("__repr__", [](const DynamicOptions& o) { return options_repr(o); });
 
-  py::class_<DynamicSolver>(m, "DynamicSolver",
-                            "Constrained equations of motion (GGL index-2) on SUNDIALS IDA with contact events.")
-      .def(py::init<Model, DynamicOptions>(), py::arg("model"), py::arg("options") = DynamicOptions(),
-           "Copies the model; raises ValueError for bad options.")
+  CheckedScope(py::class_<DynamicSolver>(m, "DynamicSolver",
+                            "Constrained equations of motion (GGL index-2) on SUNDIALS IDA with contact events."))
+      .def_init(
+          [](const Model& model, const DynamicOptions& options) {
+            require_moving_bodies(model, "model");
+            return DynamicSolver(model, options);
+          },
+          py::arg("model"), py::arg("options") = DynamicOptions(),
+          "Copies the model; raises ValueError for bad options or a model without bodies.")
       .def_property_readonly("options", &DynamicSolver::options)
       .def_property_readonly("model", &DynamicSolver::model)
-      .def(
+      .def<Gil::Release>(
           "solve",
           [](const DynamicSolver& s, const Vec& q0, const std::optional<Vec>& v0) {
-            const Vec v = v0 ? *v0 : Vec();
-            py::gil_scoped_release release;
-            return s.solve(q0, v);
+            require_coordinates(s.model(), q0, "q0");
+            if (v0) require_coordinates(s.model(), *v0, "v0");
+            return s.solve(q0, v0 ? *v0 : Vec());
           },
           py::arg("q0"), py::arg("v0") = py::none(),
           "Equilibrium run from an assembled q0 (v0 = None: at rest). Status 'settled', 'not_settled' "
           "(time limit) or 'failed'.")
-      .def(
+      .def<Gil::Release>(
           "simulate",
-          [](const DynamicSolver& s, const Vec& q0, const std::optional<Vec>& v0, std::optional<double> t_end) {
-            const Vec v = v0 ? *v0 : Vec();
-            const double end = t_end ? *t_end : s.options().t_end;
-            py::gil_scoped_release release;
-            return s.simulate(q0, v, end);
+          [](const DynamicSolver& s, const Vec& q0, const std::optional<Vec>& v0, std::optional<FiniteReal> t_end) {
+            require_coordinates(s.model(), q0, "q0");
+            if (v0) require_coordinates(s.model(), *v0, "v0");
+            const double end = t_end ? t_end->value : s.options().t_end;
+            if (!(end > s.options().start_time)) raise_value("argument 't_end'", "must be > options.start_time");
+            return s.simulate(q0, v0 ? *v0 : Vec(), end);
           },
           py::arg("q0"), py::arg("v0") = py::none(), py::arg("t_end") = py::none(),
           "Integrates to t_end (None: options.t_end) without the settle test. Status 'completed' or 'failed'.");

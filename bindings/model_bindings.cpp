@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "argument_checks.hpp"
 #include "bindings.hpp"
 #include "orthograsp/model.hpp"
 
@@ -113,15 +114,15 @@ JointSpec make_joint(const std::string& name, JointType type, const std::string&
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::class_<ModelSpec>(m, "ModelSpec",
-                        "Editable description of a planar multibody model (SI units). Freeze it with Model(spec).")
-      .def(py::init([](const std::string& name) {
+  CheckedScope(py::class_<ModelSpec>(m, "ModelSpec",
+                        "Editable description of a planar multibody model (SI units). Freeze it with Model(spec)."))
+      .def_init([](const std::string& name) {
              ModelSpec s;
              s.name = name;
              return s;
-           }),
+           },
            py::arg("name") = "model")
-      .def_readwrite("name", &ModelSpec::name)
+      .def_field("ModelSpec", "name", &ModelSpec::name)
       .def(
           "add_body",
           [](ModelSpec& s, const std::string& name, double mass, double inertia, const std::vector<double>& com) {
@@ -384,9 +385,11 @@ void bind_model(py::module_& m) {
                std::to_string(s.contacts.size()) + " contacts>";
       });
 
-  py::class_<Model>(m, "Model", "A validated, immutable model. Build it from a ModelSpec.")
-      .def(py::init<ModelSpec>(), py::arg("spec"))
-      .def("with_parameters", &Model::with_parameters, py::arg("values"),
+  CheckedScope(py::class_<Model>(m, "Model", "A validated, immutable model. Build it from a ModelSpec."))
+      .def_init([](const ModelSpec& spec) { return Model(spec); }, py::arg("spec"))
+      .def("with_parameters", [](const Model& md, const std::map<std::string, double>& values) {
+             return md.with_parameters(values);
+           }, py::arg("values"),
            "A copy with named parameters changed (re-validated).")
       .def_property_readonly("name", &Model::name)
       .def_property_readonly("spec", &Model::spec, "A copy of the editable description.")
@@ -412,16 +415,16 @@ void bind_model(py::module_& m) {
                                for (const auto& p : md.spec().parameters) r[p.name] = p.value;
                                return r;
                              })
-      .def("body_index", &Model::body_index, py::arg("name"))
+      .def("body_index", [](const Model& md, const std::string& name) { return md.body_index(name); }, py::arg("name"))
       .def("point_index",
            [](const Model& md, const std::string& ref) {
              const PointRef p = parse_point(ref);
              return md.point_index(p.body, p.point);
            },
            py::arg("ref"), "Index of point 'body/point'.")
-      .def("joint_index", &Model::joint_index, py::arg("name"))
-      .def("force_index", &Model::force_index, py::arg("name"))
-      .def("contact_index", &Model::contact_index, py::arg("name"))
+      .def("joint_index", [](const Model& md, const std::string& name) { return md.joint_index(name); }, py::arg("name"))
+      .def("force_index", [](const Model& md, const std::string& name) { return md.force_index(name); }, py::arg("name"))
+      .def("contact_index", [](const Model& md, const std::string& name) { return md.contact_index(name); }, py::arg("name"))
       .def("coordinate_index",
            [](const Model& md, const std::string& body) {
              const int c = md.bodies()[md.body_index(body)].coordinate;
@@ -506,7 +509,7 @@ void bind_model(py::module_& m) {
            },
            py::arg("name"), "Shape geometry in its body's frame.")
       .def_property_readonly("shape_names", [](const Model& md) { return names_of(md.shapes()); })
-      .def("parameter", &Model::parameter, py::arg("name"))
+      .def("parameter", [](const Model& md, const std::string& name) { return md.parameter(name); }, py::arg("name"))
       .def_property_readonly("switching_times", &Model::switching_times)
       .def("__repr__", [](const Model& md) {
         return "<Model '" + md.name() + "': " + std::to_string(md.num_bodies() - 1) + " bodies, " +

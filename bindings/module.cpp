@@ -12,6 +12,9 @@ PYBIND11_MODULE(_core, m) {
   // ModelError is a ValueError, AssemblyError a RuntimeError: the messages name the culprit.
   py::register_exception<orthograsp::ModelError>(m, "ModelError", PyExc_ValueError);
   py::register_exception<orthograsp::AssemblyError>(m, "AssemblyError", PyExc_RuntimeError);
+  // A state where the model's laws are undefined (coincident actuator points): the state
+  // argument is at fault, hence a ValueError.
+  py::register_exception<orthograsp::EvaluationError>(m, "EvaluationError", PyExc_ValueError);
   orthograsp_bindings::bind_model(m);
   orthograsp_bindings::bind_kernel(m);
   orthograsp_bindings::bind_result(m);

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "argument_checks.hpp"
 #include "bindings.hpp"
 #include "orthograsp/static_solver.hpp"
 
@@ -35,59 +36,81 @@ StaticLinearSolver parse_linear_solver(const std::string& name) {
 }  // namespace
 
 void bind_static(py::module_& m) {
-  py::class_<StaticOptions>(m, "StaticOptions", "Options of the static model (see static_solver.hpp).")
-      .def(py::init<>())
+  CheckedScope(py::class_<StaticOptions>(m, "StaticOptions", "Options of the static model (see static_solver.hpp)."))
+      .def_init([]() { return StaticOptions(); })
       .def_property(
           "backend", [](const StaticOptions& o) { return o.backend == StaticBackend::Ipopt ? "ipopt" : "slsqp"; },
-          [](StaticOptions& o, const std::string& v) { o.backend = parse_backend(v); }, "'ipopt' or 'slsqp'")
+          [](StaticOptions& o, const py::object& v) { o.backend = parse_backend(to_string(v, "StaticOptions.backend")); }, "'ipopt' or 'slsqp'")
       .def_property(
           "hessian", [](const StaticOptions& o) { return o.hessian == StaticHessian::Exact ? "exact" : "lbfgs"; },
-          [](StaticOptions& o, const std::string& v) { o.hessian = parse_hessian(v); },
+          [](StaticOptions& o, const py::object& v) { o.hessian = parse_hessian(to_string(v, "StaticOptions.hessian")); },
           "'exact' or 'lbfgs' (Ipopt only)")
       .def_property(
           "linear_solver",
           [](const StaticOptions& o) { return o.linear_solver == StaticLinearSolver::Dense ? "dense" : "mumps"; },
-          [](StaticOptions& o, const std::string& v) { o.linear_solver = parse_linear_solver(v); },
+          [](StaticOptions& o, const py::object& v) { o.linear_solver = parse_linear_solver(to_string(v, "StaticOptions.linear_solver")); },
           "Ipopt's linear solver: 'dense' (Bunch-Kaufman LDL^T, thread-safe) or 'mumps' (serialised)")
-      .def_readwrite("tolerance", &StaticOptions::tolerance, "backend tolerance on the scaled problem")
-      .def_readwrite("max_iterations", &StaticOptions::max_iterations)
-      .def_readwrite("max_wall_time", &StaticOptions::max_wall_time, "s per backend call")
-      .def_readwrite("constraint_tolerance", &StaticOptions::constraint_tolerance, "m / rad, our acceptance check")
-      .def_readwrite("kkt_tolerance", &StaticOptions::kkt_tolerance, "projected gradient, scaled")
-      .def_readwrite("active_tolerance", &StaticOptions::active_tolerance, "scaled distance to a bound")
-      .def_readwrite("length_scale", &StaticOptions::length_scale, "m")
-      .def_readwrite("energy_scale", &StaticOptions::energy_scale, "J; <= 0: automatic")
-      .def_readwrite("stiffness_stages", &StaticOptions::stiffness_stages, "K_c continuation stages")
-      .def_readwrite("stage_tolerance", &StaticOptions::stage_tolerance,
+      .def_field("StaticOptions", "tolerance", &StaticOptions::tolerance, "backend tolerance on the scaled problem")
+      .def_field("StaticOptions", "max_iterations", &StaticOptions::max_iterations)
+      .def_field("StaticOptions", "max_wall_time", &StaticOptions::max_wall_time, "s per backend call")
+      .def_field("StaticOptions", "constraint_tolerance", &StaticOptions::constraint_tolerance, "m / rad, our acceptance check")
+      .def_field("StaticOptions", "kkt_tolerance", &StaticOptions::kkt_tolerance, "projected gradient, scaled")
+      .def_field("StaticOptions", "active_tolerance", &StaticOptions::active_tolerance, "scaled distance to a bound")
+      .def_field("StaticOptions", "length_scale", &StaticOptions::length_scale, "m")
+      .def_field("StaticOptions", "energy_scale", &StaticOptions::energy_scale, "J; <= 0: automatic")
+      .def_field("StaticOptions", "stiffness_stages", &StaticOptions::stiffness_stages, "K_c continuation stages")
+      .def_field("StaticOptions", "stage_tolerance", &StaticOptions::stage_tolerance,
                      "Ipopt tolerance of intermediate continuation stages (<= 0: tolerance)")
-      .def_readwrite("warm_start", &StaticOptions::warm_start,
+      .def_field("StaticOptions", "warm_start", &StaticOptions::warm_start,
                      "Ipopt: start each continuation stage from the previous stage's multipliers")
-      .def_readwrite("fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
-      .def_readwrite("stability_tolerance", &StaticOptions::stability_tolerance)
-      .def_readwrite("threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
-      .def_readwrite("merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
-      .def_readwrite("contact_force_threshold", &StaticOptions::contact_force_threshold, "N")
-      .def_readwrite("net_force_ratio", &StaticOptions::net_force_ratio)
-      .def_readwrite("prune_starts", &StaticOptions::prune_starts)
-      .def("__repr__", [](const StaticOptions& o) {
+      .def_field("StaticOptions", "fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
+      .def_field("StaticOptions", "stability_tolerance", &StaticOptions::stability_tolerance)
+      .def_field("StaticOptions", "threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
+      .def_field("StaticOptions", "merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
+      .def_field("StaticOptions", "contact_force_threshold", &StaticOptions::contact_force_threshold, "N")
+      .def_field("StaticOptions", "net_force_ratio", &StaticOptions::net_force_ratio)
+      .def_field("StaticOptions", "prune_starts", &StaticOptions::prune_starts, "stop continuing starts whose object touches nothing")
+      .def("__repr__", [](const StaticOptions& o) -> std::string {
         return std::string("<StaticOptions backend=") + (o.backend == StaticBackend::Ipopt ? "ipopt" : "slsqp") +
                " hessian=" + (o.hessian == StaticHessian::Exact ? "exact" : "lbfgs") +
                " stages=" + std::to_string(o.stiffness_stages.size()) + " threads=" + std::to_string(o.threads) + ">";
       });
 
-  py::class_<StaticSolver>(m, "StaticSolver",
-                           "Static model: potential energy minimised under the joint equations and inequalities.")
-      .def(py::init<Model, StaticOptions>(), py::arg("model"), py::arg("options") = StaticOptions{})
+  CheckedScope(py::class_<StaticSolver>(m, "StaticSolver",
+                           "Static model: potential energy minimised under the joint equations and inequalities."))
+      .def_init(
+          [](const Model& model, const StaticOptions& options) {
+            require_moving_bodies(model, "model");
+            return StaticSolver(model, options);
+          },
+          py::arg("model"), py::arg("options") = StaticOptions{})
       .def_property_readonly("model", &StaticSolver::model)
       .def_property_readonly("options", &StaticSolver::options)
-      .def("solve", &StaticSolver::solve, py::arg("q0"), py::call_guard<py::gil_scoped_release>(),
-           "One start (assembled first). Returns a Result; never raises for a solver failure.")
-      .def("solve_multistart", &StaticSolver::solve_multistart, py::arg("q0"), py::arg("object_body"),
-           py::arg("starts"), py::call_guard<py::gil_scoped_release>(),
-           "Starts with the object's centre of mass at each row (x, y) of starts; every distinct minimum in "
-           "Result.minima, the selected grasp in Result.q.");
-  m.def("grid_starts", &grid_starts, py::arg("x_min"), py::arg("x_max"), py::arg("y_min"), py::arg("y_max"),
-        py::arg("spacing"), "A square grid of (x, y) start positions, (k, 2).");
+      .def<Gil::Release>(
+          "solve",
+          [](const StaticSolver& s, const Eigen::VectorXd& q0) {
+            return s.solve(require_coordinates(s.model(), q0, "q0"));
+          },
+          py::arg("q0"), "One start (assembled first). Returns a Result; never raises for a solver failure.")
+      .def<Gil::Release>(
+          "solve_multistart",
+          [](const StaticSolver& s, const Eigen::VectorXd& q0, const std::string& object_body,
+             const Eigen::MatrixXd& starts) {
+            require_coordinates(s.model(), q0, "q0");
+            require_size(starts.cols(), 2, "starts", "columns: x, y of the object's centre");
+            if (starts.rows() == 0) raise_value("argument 'starts'", "has no rows: at least one start is needed");
+            return s.solve_multistart(q0, object_body, starts);
+          },
+          py::arg("q0"), py::arg("object_body"), py::arg("starts"),
+          "Starts with the object's centre of mass at each row (x, y) of starts; every distinct minimum in "
+          "Result.minima, the selected grasp in Result.q.");
+  CheckedScope(m).def(
+      "grid_starts",
+      [](FiniteReal x_min, FiniteReal x_max, FiniteReal y_min, FiniteReal y_max, FiniteReal spacing) {
+        return grid_starts(x_min, x_max, y_min, y_max, spacing);
+      },
+      py::arg("x_min"), py::arg("x_max"), py::arg("y_min"), py::arg("y_max"), py::arg("spacing"),
+      "A square grid of (x, y) start positions, (k, 2).");
 }
 
 }  // namespace orthograsp_bindings

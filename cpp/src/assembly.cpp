@@ -131,6 +131,11 @@ AssemblyResult assemble(const Model& m, const VecRef& guess, const std::vector<P
 
 VectorXd project_velocities(const Model& m, const VecRef& q, const VecRef& v,
                             const std::vector<Prescription>& prescribed) {
+  const int n = m.num_coordinates();
+  if (q.size() != n || v.size() != n)
+    throw ModelError("project_velocities: q has " + std::to_string(q.size()) + " and v " + std::to_string(v.size()) +
+                     " entries, model '" + m.name() + "' has " + std::to_string(n) + " coordinates");
+  if (!q.allFinite() || !v.allFinite()) throw ModelError("project_velocities: q or v contains NaN or infinity");
   check_prescriptions(m, prescribed);
   VectorXd rp;
   MatrixXd Jp;

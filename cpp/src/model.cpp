@@ -219,6 +219,19 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     require_nonnegative(what, "damping", f.damping);
     require_finite(what, "rest value", f.rest);
     if (std::isnan(f.release_time)) fail(what, "release time must not be NaN");
+    // Every numeric field finite, also those this type does not read: a NaN anywhere in a
+    // spec is an error in the spec.
+    require_finite(what, "area", f.area);
+    require_finite(what, "pressure", f.pressure.value);
+    require_finite(what, "pressure start value", f.pressure.start_value);
+    require_finite(what, "ramp start time", f.pressure.start_time);
+    require_finite(what, "ramp end time", f.pressure.end_time);
+    require_finite(what, "force", f.force);
+    require_finite(what, "torque", f.torque);
+    require_finite(what, "target", f.target);
+    require_finite(what, "target angle", f.target_angle);
+    require_finite(what, "angular stiffness", f.angular_stiffness);
+    require_finite(what, "angular damping", f.angular_damping);
     switch (f.type) {
       case ForceType::JointSpringDamper:
       case ForceType::JointHold: {
@@ -233,16 +246,15 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
       case ForceType::PointActuator: {
         point_of(what, f.a, r.body_a, r.a);
         point_of(what, f.b, r.body_b, r.b);
+        // Two points of one body keep their distance: the element could only ever push
+        // along a fixed length, and along no direction at all if the points coincide.
+        if (r.body_a == r.body_b)
+          fail(what, "both its points are on body '" + bodies_[r.body_a].name + "', so its length never changes");
         if (f.type == ForceType::PointActuator) {
           require_positive(what, "area", f.area);
           const auto& p = f.pressure;
-          require_finite(what, "pressure", p.value);
-          require_finite(what, "pressure start value", p.start_value);
-          if (p.kind != PressureProfile::Kind::Constant) {
-            require_finite(what, "ramp start time", p.start_time);
-            require_finite(what, "ramp end time", p.end_time);
-            if (!(p.end_time > p.start_time)) fail(what, "ramp end time must exceed its start time");
-          }
+          if (p.kind != PressureProfile::Kind::Constant && !(p.end_time > p.start_time))
+            fail(what, "ramp end time must exceed its start time");
         } else if (f.rest < 0.0) {
           fail(what, "rest length must be >= 0");
         }
@@ -289,6 +301,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     r.a = s.a - com;
     r.b = s.b - com;
     r.radius = s.radius;
+    require_finite(what, "radius", s.radius);
     if (s.type == ShapeType::Circle) require_positive(what, "radius", s.radius);
     if (s.type == ShapeType::Segment && !((s.b - s.a).norm() > 1e-12)) fail(what, "segment has zero length");
     shapes_.push_back(r);
@@ -311,6 +324,11 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     r.body_segment = shapes_[r.segment].body;
     if (r.body_circle == r.body_segment)
       fail(what, "both shapes are on body '" + bodies_[r.body_circle].name + "'");
+    // A second law on the same pair would count the same touch twice (F_hold doubled).
+    for (const ContactPair& other : contacts_)
+      if (other.circle == r.circle && other.segment == r.segment)
+        fail(what, "circle '" + c.circle + "' and segment '" + c.segment + "' are already paired by contact pair '" +
+                       other.name + "'");
     require_positive(what, "contact stiffness", c.law.stiffness);
     require_positive(what, "contact exponent", c.law.exponent);
     require_finite(what, "restitution", c.law.restitution);
@@ -321,6 +339,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
       if (!(c.law.onset_velocity_floor > 0.0)) fail(what, "onset velocity floor must be > 0 for a dissipative law");
     }
     require_nonnegative(what, "friction coefficient", c.friction.coefficient);
+    require_finite(what, "friction transition velocity", c.friction.transition_velocity);
     if (c.friction.coefficient > 0.0) require_positive(what, "friction transition velocity", c.friction.transition_velocity);
     r.law = c.law;
     r.friction = c.friction;

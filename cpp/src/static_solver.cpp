@@ -53,9 +53,10 @@ std::vector<Prescription> fixed_prescriptions(const Model& model, const VectorXd
 Eigen::MatrixXd grid_starts(double x_min, double x_max, double y_min, double y_max, double spacing) {
   if (!(spacing > 0.0) || !(x_max >= x_min) || !(y_max >= y_min))
     throw std::invalid_argument("grid_starts: need spacing > 0, x_max >= x_min, y_max >= y_min");
-  const int nx = static_cast<int>(std::floor((x_max - x_min) / spacing + 1e-9)) + 1;
-  const int ny = static_cast<int>(std::floor((y_max - y_min) / spacing + 1e-9)) + 1;
-  if (static_cast<double>(nx) * ny > 1e6) throw std::invalid_argument("grid_starts: more than 1e6 points");
+  // Counted in double first: a huge range must not overflow the int conversion.
+  const double nxd = std::floor((x_max - x_min) / spacing + 1e-9) + 1, nyd = std::floor((y_max - y_min) / spacing + 1e-9) + 1;
+  if (!(nxd * nyd <= 1e6)) throw std::invalid_argument("grid_starts: more than 1e6 points");
+  const int nx = static_cast<int>(nxd), ny = static_cast<int>(nyd);
   Eigen::MatrixXd g(nx * ny, 2);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) g.row(i * ny + j) << x_min + i * spacing, y_min + j * spacing;

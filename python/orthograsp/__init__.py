@@ -12,6 +12,6 @@ if _os.environ.get("ORTHOGRASP_CORE_PATH"):
     __path__.insert(0, _os.environ["ORTHOGRASP_CORE_PATH"])  # noqa: F821
 
 from ._core import *  # noqa: F401,F403,E402
-from ._core import AssemblyError, Model, ModelError, ModelSpec  # noqa: E402
+from ._core import AssemblyError, EvaluationError, Model, ModelError, ModelSpec  # noqa: E402
 
 __version__ = "0.1.0"

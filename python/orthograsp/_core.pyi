@@ -8,6 +8,7 @@ Array = NDArray[np.float64]
 
 class ModelError(ValueError): ...
 class AssemblyError(RuntimeError): ...
+class EvaluationError(ValueError): ...  # a state where the model's laws are undefined
 
 # ---- model description -------------------------------------------------------------
 class ModelSpec:

@@ -18,6 +18,14 @@ class ModelError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A state at which the model's laws are undefined (e.g. an actuator whose two points
+// coincide: the direction of its force is undefined). Raised by kernel evaluations instead
+// of returning NaN; reaches Python as orthograsp.EvaluationError, a ValueError.
+class EvaluationError : public std::domain_error {
+ public:
+  using std::domain_error::domain_error;
+};
+
 // Resolved entities. Body 0 is ground; body i > 0 owns coordinates 3(i-1) .. 3(i-1)+2.
 struct Body {
   std::string name;

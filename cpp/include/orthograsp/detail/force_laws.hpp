@@ -65,6 +65,21 @@ void joint_stop_dissipative(const Joint& j, const S* x, const S* xd, S* Q) {
 
 inline bool hold_active(const ForceSpec& f, double t) { return t < f.release_time; }
 
+// Two points closer than 1e-12 m count as coincident: a force along the line between them
+// has no direction there.
+constexpr double kCoincidentSquared = 1e-24;  // m^2
+
+// |d| of a two-point element whose force acts along d; raises rather than return a NaN
+// gradient when the points coincide (a state property: the spec cannot rule it out).
+template <class S>
+S element_length(const Force& f, const Vec<S>& d) {
+  if (!(value(dot(d, d)) > kCoincidentSquared))
+    throw EvaluationError("force element '" + f.name + "': its points '" + f.spec.a.body + "/" + f.spec.a.point +
+                          "' and '" + f.spec.b.body + "/" + f.spec.b.point +
+                          "' coincide at this state, so the direction of its force is undefined");
+  return norm(d);
+}
+
 template <class S>
 S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
   const ForceSpec& p = f.spec;
@@ -84,12 +99,14 @@ S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
       const Pose<S> A(x), B(x + 3);
       const Vec<S> d = B.point(f.b) - A.point(f.a);
       if (p.rest == 0.0) return 0.5 * p.stiffness * dot(d, d);  // smooth at zero length
-      const S e = norm(d) - p.rest;
+      const S e = element_length(f, d) - p.rest;
       return 0.5 * p.stiffness * e * e;
     }
     case ForceType::PointActuator: {
+      const double force = p.pressure.at(t) * p.area;
+      if (force == 0.0) return S(0.0);
       const Pose<S> A(x), B(x + 3);
-      return -(p.pressure.at(t) * p.area) * norm(B.point(f.b) - A.point(f.a));
+      return -force * element_length(f, B.point(f.b) - A.point(f.a));
     }
     case ForceType::ConstantForce: {
       const Pose<S> A(x);
@@ -125,7 +142,7 @@ void force_dissipative(const Force& f, const Joint* joint, double t, const S* x,
       const Vec<S> d = pb - pa;
       const Vec<S> vrel = point_velocity(B, xd + 3, f.b) - point_velocity(A, xd, f.a);
       Vec<S> Fb;
-      if (value(dot(d, d)) > 1e-24) {
+      if (value(dot(d, d)) > kCoincidentSquared) {
         const S len = norm(d);
         const S rate = dot(d, vrel) / len;
         Fb = scale(d, -p.damping * rate / len);
