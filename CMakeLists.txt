@@ -10,6 +10,14 @@ endif()
 
 option(ORTHOGRASP_BUILD_TESTS "Build the C++ unit tests (ctest)" ON)
 option(ORTHOGRASP_BUILD_PYTHON "Build the pybind11 module orthograsp._core" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything we compile (kernel, tests,
+# module). Meant with CMAKE_BUILD_TYPE=Debug; -O1 keeps the AD-heavy tests fast enough.
+# Any undefined behaviour aborts (no recovery), so a finding fails the test.
+option(ORTHOGRASP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ORTHOGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # --- Debian system libraries (see ../shared/design/TOOLCHAIN.md) -------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -98,6 +98,12 @@ double to_finite_real(py::handle h, const std::string& label) {
   return x;
 }
 
+double to_time(py::handle h, const std::string& label) {
+  const double x = to_real(h, label);
+  if (std::isnan(x)) raise_value(label, "must not be NaN");
+  return x;
+}
+
 long long to_integer(py::handle h, const std::string& label, long long min, long long max) {
   const std::string expected = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   PyObject* o = h.ptr();

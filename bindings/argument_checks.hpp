@@ -7,7 +7,8 @@
 //
 // Conventions by C++ parameter type:
 //   double, int, long, bool, std::string     one Python value of that kind
-//   FiniteReal                                a real number that must be finite (times)
+//   FiniteReal                                a real number that must be finite
+//   Time                                      a real number, not NaN (+-inf allowed)
 //   Eigen::VectorXd / Eigen::MatrixXd         a 1-D / 2-D array of real numbers, all finite
 //   std::vector<double>, std::vector<int>     a sequence (spec fields: finiteness is the
 //                                             model validation's job, it names element and field)
@@ -40,8 +41,14 @@ namespace orthograsp_bindings {
 
 namespace py = pybind11;
 
-// A real number that must be finite (e.g. an evaluation time).
+// A real number that must be finite (tolerances, ranges, end times).
 struct FiniteReal {
+  double value = 0.0;
+  operator double() const { return value; }
+};
+// An evaluation time: any real number but NaN (t = inf is the static model's "forever":
+// every ramp at its final value, every hold released).
+struct Time {
   double value = 0.0;
   operator double() const { return value; }
 };
@@ -54,6 +61,7 @@ std::string class_name(py::handle type);  // a Python class's __name__
 
 double to_real(py::handle h, const std::string& label);
 double to_finite_real(py::handle h, const std::string& label);
+double to_time(py::handle h, const std::string& label);
 long long to_integer(py::handle h, const std::string& label, long long min, long long max);
 bool to_bool(py::handle h, const std::string& label);
 std::string to_string(py::handle h, const std::string& label);
@@ -94,6 +102,7 @@ struct Converter {
   };
 ORTHOGRASP_CONVERTER(double, to_real(h, label))
 ORTHOGRASP_CONVERTER(FiniteReal, FiniteReal{to_finite_real(h, label)})
+ORTHOGRASP_CONVERTER(Time, Time{to_time(h, label)})
 ORTHOGRASP_CONVERTER(int, static_cast<int>(to_integer(h, label, std::numeric_limits<int>::min(),
                                                       std::numeric_limits<int>::max())))
 ORTHOGRASP_CONVERTER(long, static_cast<long>(to_integer(h, label, std::numeric_limits<long>::min(),

@@ -94,29 +94,29 @@ void bind_kernel(py::module_& m) {
               [](const Model& md, const Vec& v) { return kinetic_energy(md, require_coordinates(md, v, "v")); },
               py::arg("model"), py::arg("v"));
   def_checked(m, "potential_energy",
-              [](const Model& md, FiniteReal t, const Vec& q) {
+              [](const Model& md, Time t, const Vec& q) {
                 return potential_energy(md, t, require_coordinates(md, q, "q"));
               },
               py::arg("model"), py::arg("t"), py::arg("q"));
   def_checked(m, "potential_gradient",
-              [](const Model& md, FiniteReal t, const Vec& q) {
+              [](const Model& md, Time t, const Vec& q) {
                 return potential_gradient(md, t, require_coordinates(md, q, "q"));
               },
               py::arg("model"), py::arg("t"), py::arg("q"));
   def_checked(m, "potential_hessian",
-              [](const Model& md, FiniteReal t, const Vec& q) {
+              [](const Model& md, Time t, const Vec& q) {
                 return potential_hessian(md, t, require_coordinates(md, q, "q"));
               },
               py::arg("model"), py::arg("t"), py::arg("q"));
   def_checked(m, "generalized_forces",
-              [](const Model& md, FiniteReal t, const Vec& q, const Vec& v, const OptVec& onset) {
+              [](const Model& md, Time t, const Vec& q, const Vec& v, const OptVec& onset) {
                 return generalized_forces(md, t, require_coordinates(md, q, "q"), require_coordinates(md, v, "v"),
                                           onset_or_empty(md, onset));
               },
               py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v"), py::arg("onset") = py::none(),
               "f(t, q, v) = -grad V + dissipative forces.");
   def_checked(m, "generalized_force_jacobians",
-              [](const Model& md, FiniteReal t, const Vec& q, const Vec& v, const OptVec& onset) {
+              [](const Model& md, Time t, const Vec& q, const Vec& v, const OptVec& onset) {
                 const ForceJacobians J =
                     generalized_force_jacobians(md, t, require_coordinates(md, q, "q"),
                                                 require_coordinates(md, v, "v"), onset_or_empty(md, onset));
@@ -138,7 +138,7 @@ void bind_kernel(py::module_& m) {
               },
               py::arg("model"), py::arg("q"), py::arg("w"));
   def_checked(m, "contact_reports",
-              [](const Model& md, FiniteReal t, const Vec& q, const OptVec& v, const OptVec& onset) {
+              [](const Model& md, Time t, const Vec& q, const OptVec& v, const OptVec& onset) {
                 const Vec vv = v ? require_coordinates(md, *v, "v") : Vec::Zero(md.num_coordinates());
                 return contact_reports(md, t, require_coordinates(md, q, "q"), vv, onset_or_empty(md, onset));
               },

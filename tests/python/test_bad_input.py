@@ -103,7 +103,7 @@ def _with_restitution(cr):
 def test_bad_state_input(four_bar):
     m = four_bar
     q = np.zeros(m.num_coordinates)
-    with pytest.raises(ValueError, match="expected 9 coordinates"):
+    with pytest.raises(ValueError, match="argument 'q': has 4 entries, expected 9"):
         og.constraint_residual(m, np.zeros(4))
     bad = q.copy()
     bad[2] = np.nan
@@ -115,7 +115,7 @@ def test_bad_state_input(four_bar):
         og.assemble(m, q, joints={"Z": 0.1})
     with pytest.raises(ValueError, match="unknown parameter 'nope'"):
         m.with_parameters({"nope": 1.0})
-    with pytest.raises(ValueError, match="onset velocities"):
+    with pytest.raises(ValueError, match="argument 'onset': has 5 entries, expected 1"):
         og.generalized_forces(og.Model(disk_on_segment_spec()), 0.0, np.zeros(3), np.zeros(3), np.zeros(5))
 
 

@@ -56,7 +56,7 @@ def test_options_defaults_and_validation():
 
 def test_bad_inputs_raise_value_error():
     solver = og.DynamicSolver(pendulum())
-    with pytest.raises(ValueError, match="coordinates"):
+    with pytest.raises(ValueError, match="argument 'q0'.*one per coordinate"):
         solver.solve(np.zeros(2))
     with pytest.raises(ValueError, match="NaN"):
         solver.solve(np.array([np.nan, 0.0, 0.0]))
