@@ -165,13 +165,18 @@ ModelSpec kitchen_sink() {
   ShapeSpec floor{"floor", "ground", ShapeType::Segment, {-0.1, -0.08}, {0.2, -0.09}, 0.0};
   ShapeSpec slider_seg{"slider_seg", "slider", ShapeType::Segment, {0.0, -0.004}, {0.03, -0.004}, 0.0};
   ShapeSpec link_seg{"link_seg", "link", ShapeType::Segment, {0.0, 0.0}, {0.03, 0.0}, 0.0};
-  s.shapes = {circle, arm_seg, floor, slider_seg, link_seg};
+  // The second laws on the arm and the floor need segments of their own: one circle-segment
+  // pair takes one contact law (the model rejects a second).
+  ShapeSpec arm_seg_ln = arm_seg, floor_hertz = floor;
+  arm_seg_ln.name = "arm_seg_ln";
+  floor_hertz.name = "floor_hertz";
+  s.shapes = {circle, arm_seg, floor, slider_seg, link_seg, arm_seg_ln, floor_hertz};
   s.contacts = {contact("c_arm", "arm_seg", ContactLawType::ZhiyingQishao, 1e7, 0.3),
                 contact("c_floor", "floor", ContactLawType::HuntCrossley, 1e5, 0.5),
                 contact("c_slider", "slider_seg", ContactLawType::Flores, 1e6, 0.0),
                 contact("c_link", "link_seg", ContactLawType::Gonthier, 1e6, 0.2)};
-  ContactSpec ln = contact("c_arm_ln", "arm_seg", ContactLawType::LankaraniNikravesh, 1e6, 0.1);
-  ContactSpec hz = contact("c_floor_hertz", "floor", ContactLawType::Hertz, 1e8, 0.0);
+  ContactSpec ln = contact("c_arm_ln", "arm_seg_ln", ContactLawType::LankaraniNikravesh, 1e6, 0.1);
+  ContactSpec hz = contact("c_floor_hertz", "floor_hertz", ContactLawType::Hertz, 1e8, 0.0);
   s.contacts.push_back(ln);
   s.contacts.push_back(hz);
 
