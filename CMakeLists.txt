@@ -19,7 +19,7 @@ if(ORTHOGRASP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# --- Debian system libraries (see ../shared/design/TOOLCHAIN.md) -------------
+# --- Debian system libraries (scripts/setup.sh installs them) -------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense
                                           sunmatrixsparse sunlinsolklu)

@@ -25,6 +25,7 @@ std::string describe(py::handle h) {
 
 // numpy.asarray(h), or a TypeError naming the argument (ragged lists, odd objects).
 py::array as_array(py::handle h, const std::string& label, const std::string& expected) {
+  if (py::isinstance<py::array>(h)) return py::reinterpret_borrow<py::array>(h);  // the common case, no call
   try {
     return py::module_::import("numpy").attr("asarray")(h);
   } catch (const py::error_already_set&) {
@@ -182,6 +183,15 @@ std::vector<int> to_int_sequence(py::handle h, const std::string& label) {
   for (size_t i = 0; i < items.size(); ++i)
     r.push_back(static_cast<int>(to_integer(items[i], label + ", entry " + std::to_string(i),
                                             std::numeric_limits<int>::min(), std::numeric_limits<int>::max())));
+  return r;
+}
+
+std::vector<std::string> to_string_sequence(py::handle h, const std::string& label) {
+  if (PyUnicode_Check(h.ptr()) || !(PyList_Check(h.ptr()) || PyTuple_Check(h.ptr())))
+    raise_type(label, "a list of strings", h);
+  std::vector<std::string> r;
+  const auto seq = py::reinterpret_borrow<py::sequence>(h);
+  for (size_t i = 0; i < seq.size(); ++i) r.push_back(to_string(seq[i], label + ", entry " + std::to_string(i)));
   return r;
 }
 

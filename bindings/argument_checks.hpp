@@ -13,6 +13,7 @@
 //   std::vector<double>, std::vector<int>     a sequence (spec fields: finiteness is the
 //                                             model validation's job, it names element and field)
 //   std::map<std::string, double>            a dict of names to real numbers
+//   std::vector<std::string>, py::dict        a list of strings, a dict
 //   std::optional<T>                          None or T
 //   a bound class (Model, ModelSpec, ...)    an instance of it
 // Sizes that depend on a model are checked by the binding with `require_size`.
@@ -114,6 +115,21 @@ ORTHOGRASP_CONVERTER(Eigen::MatrixXd, to_finite_matrix(h, label))
 ORTHOGRASP_CONVERTER(std::vector<double>, to_real_sequence(h, label))
 ORTHOGRASP_CONVERTER(std::vector<int>, to_int_sequence(h, label))
 #undef ORTHOGRASP_CONVERTER
+
+std::vector<std::string> to_string_sequence(py::handle h, const std::string& label);
+template <>
+struct Converter<std::vector<std::string>> {
+  static std::vector<std::string> convert(py::handle h, const std::string& label) { return to_string_sequence(h, label); }
+  using stored = std::vector<std::string>;
+};
+template <>
+struct Converter<py::dict> {
+  static py::dict convert(py::handle h, const std::string& label) {
+    if (!PyDict_Check(h.ptr())) raise_type(label, "a dict", h);
+    return py::reinterpret_borrow<py::dict>(h);
+  }
+  using stored = py::dict;
+};
 
 template <>
 struct Converter<std::map<std::string, double>> {

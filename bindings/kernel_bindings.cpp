@@ -66,6 +66,12 @@ void bind_kernel(py::module_& m) {
                 return joint_rates(md, require_coordinates(md, q, "q"), require_coordinates(md, v, "v"));
               },
               py::arg("model"), py::arg("q"), py::arg("v"));
+  def_checked(m, "cable_length",
+              [](const Model& md, const Vec& q, const std::string& name) {
+                return cable_length(md, require_coordinates(md, q, "q"), md.force_index(name));
+              },
+              py::arg("model"), py::arg("q"), py::arg("name"),
+              "Length of cable `name` (m): the sum of its segment lengths.");
   def_checked(m, "constraint_residual",
               [](const Model& md, const Vec& q) { return constraint_residual(md, require_coordinates(md, q, "q")); },
               py::arg("model"), py::arg("q"), "Phi(q).");

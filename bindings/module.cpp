@@ -17,6 +17,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<orthograsp::EvaluationError>(m, "EvaluationError", PyExc_ValueError);
   orthograsp_bindings::bind_model(m);
   orthograsp_bindings::bind_kernel(m);
+  orthograsp_bindings::bind_grasp(m);
   orthograsp_bindings::bind_result(m);
   orthograsp_bindings::bind_dynamic(m);
   orthograsp_bindings::bind_static(m);

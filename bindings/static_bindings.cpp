@@ -33,6 +33,13 @@ StaticLinearSolver parse_linear_solver(const std::string& name) {
   throw std::invalid_argument("unknown linear solver '" + name + "' (dense, mumps)");
 }
 
+// q0 one per coordinate, starts (k >= 1, 2).
+void require_starts(const Model& model, const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) {
+  require_coordinates(model, q0, "q0");
+  require_size(starts.cols(), 2, "starts", "columns: x, y of the object's centre");
+  if (starts.rows() == 0) raise_value("argument 'starts'", "has no rows: at least one start is needed");
+}
+
 }  // namespace
 
 void bind_static(py::module_& m) {
@@ -67,8 +74,6 @@ void bind_static(py::module_& m) {
       .def_field("StaticOptions", "stability_tolerance", &StaticOptions::stability_tolerance)
       .def_field("StaticOptions", "threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
       .def_field("StaticOptions", "merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
-      .def_field("StaticOptions", "contact_force_threshold", &StaticOptions::contact_force_threshold, "N")
-      .def_field("StaticOptions", "net_force_ratio", &StaticOptions::net_force_ratio)
       .def_field("StaticOptions", "prune_starts", &StaticOptions::prune_starts, "stop continuing starts whose object touches nothing")
       .def("__repr__", [](const StaticOptions& o) -> std::string {
         return std::string("<StaticOptions backend=") + (o.backend == StaticBackend::Ipopt ? "ipopt" : "slsqp") +
@@ -94,11 +99,18 @@ void bind_static(py::module_& m) {
           py::arg("q0"), "One start (assembled first). Returns a Result; never raises for a solver failure.")
       .def<Gil::Release>(
           "solve_multistart",
+          [](const StaticSolver& s, const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) {
+            require_starts(s.model(), q0, starts);
+            return s.solve_multistart(q0, starts);
+          },
+          py::arg("q0"), py::arg("starts"),
+          "Starts with the grasp rule's object centred at each row (x, y) of starts; every distinct minimum in "
+          "Result.minima, the grasp selected by the rule in Result.q and Result.grasp.")
+      .def<Gil::Release>(
+          "solve_multistart",
           [](const StaticSolver& s, const Eigen::VectorXd& q0, const std::string& object_body,
              const Eigen::MatrixXd& starts) {
-            require_coordinates(s.model(), q0, "q0");
-            require_size(starts.cols(), 2, "starts", "columns: x, y of the object's centre");
-            if (starts.rows() == 0) raise_value("argument 'starts'", "has no rows: at least one start is needed");
+            require_starts(s.model(), q0, starts);
             return s.solve_multistart(q0, object_body, starts);
           },
           py::arg("q0"), py::arg("object_body"), py::arg("starts"),

@@ -34,6 +34,17 @@ void require_bounds(const std::string& what, double lower, double upper) {
     fail(what, "lower limit " + std::to_string(lower) + " exceeds upper limit " + std::to_string(upper));
 }
 
+// A time profile: finite values and, for a ramp, a finite interval of positive length.
+void require_profile(const std::string& what, const std::string& field, const TimeProfile& p) {
+  require_finite(what, field, p.value);
+  require_finite(what, field + " start value", p.start_value);
+  if (p.kind != TimeProfile::Kind::Constant) {
+    require_finite(what, "ramp start time", p.start_time);
+    require_finite(what, "ramp end time", p.end_time);
+    if (!(p.end_time > p.start_time)) fail(what, "ramp end time must exceed its start time");
+  }
+}
+
 template <class T>
 void require_unique_names(const std::vector<T>& items, const std::string& kind) {
   std::set<std::string> seen;
@@ -45,7 +56,7 @@ void require_unique_names(const std::vector<T>& items, const std::string& kind) 
 
 }  // namespace
 
-double PressureProfile::at(double t) const {
+double TimeProfile::at(double t) const {
   if (kind == Kind::Constant || !(t < end_time)) return value;
   if (t <= start_time) return start_value;
   const double s = (t - start_time) / (end_time - start_time);
@@ -221,17 +232,22 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     if (std::isnan(f.release_time)) fail(what, "release time must not be NaN");
     // Every numeric field finite, also those this type does not read: a NaN anywhere in a
     // spec is an error in the spec.
-    require_finite(what, "area", f.area);
-    require_finite(what, "pressure", f.pressure.value);
-    require_finite(what, "pressure start value", f.pressure.start_value);
-    require_finite(what, "ramp start time", f.pressure.start_time);
-    require_finite(what, "ramp end time", f.pressure.end_time);
-    require_finite(what, "force", f.force);
-    require_finite(what, "torque", f.torque);
-    require_finite(what, "target", f.target);
-    require_finite(what, "target angle", f.target_angle);
-    require_finite(what, "angular stiffness", f.angular_stiffness);
-    require_finite(what, "angular damping", f.angular_damping);
+    const std::string who = f.type == ForceType::Cable ? "cable '" + f.name + "'" : what;
+    require_finite(who, "area", f.area);
+    require_finite(who, "pressure", f.pressure.value);
+    require_finite(who, "pressure start value", f.pressure.start_value);
+    require_finite(who, "ramp start time", f.pressure.start_time);
+    require_finite(who, "ramp end time", f.pressure.end_time);
+    require_finite(who, "tension", f.tension.value);
+    require_finite(who, "tension start value", f.tension.start_value);
+    require_finite(who, "tension ramp start time", f.tension.start_time);
+    require_finite(who, "tension ramp end time", f.tension.end_time);
+    require_finite(who, "force", f.force);
+    require_finite(who, "torque", f.torque);
+    require_finite(who, "target", f.target);
+    require_finite(who, "target angle", f.target_angle);
+    require_finite(who, "angular stiffness", f.angular_stiffness);
+    require_finite(who, "angular damping", f.angular_damping);
     switch (f.type) {
       case ForceType::JointSpringDamper:
       case ForceType::JointHold: {
@@ -252,9 +268,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
           fail(what, "both its points are on body '" + bodies_[r.body_a].name + "', so its length never changes");
         if (f.type == ForceType::PointActuator) {
           require_positive(what, "area", f.area);
-          const auto& p = f.pressure;
-          if (p.kind != PressureProfile::Kind::Constant && !(p.end_time > p.start_time))
-            fail(what, "ramp end time must exceed its start time");
+          require_profile(what, "pressure", f.pressure);
         } else if (f.rest < 0.0) {
           fail(what, "rest length must be >= 0");
         }
@@ -278,6 +292,37 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
         r.body_b = 0;
         require_finite(what, "torque", f.torque);
         break;
+      case ForceType::Cable: {
+        const std::string cable = "cable '" + f.name + "'";
+        if (f.path.size() < 2)
+          fail(cable, "needs at least 2 path points (got " + std::to_string(f.path.size()) + ")");
+        for (size_t k = 0; k < f.path.size(); ++k) {
+          int body = 0;
+          Eigen::Vector2d local;
+          point_of(cable + " path point " + std::to_string(k), f.path[k], body, local);
+          r.path_bodies.push_back(body);
+          r.path_points.push_back(local);
+        }
+        // A segment of zero length has no direction: the cable's force there is undefined.
+        // Points on one body keep their distance, so check those here; points on different
+        // bodies are checked where the kernel evaluates the cable.
+        for (size_t k = 0; k + 1 < f.path.size(); ++k)
+          if (r.path_bodies[k] == r.path_bodies[k + 1] && (r.path_points[k] - r.path_points[k + 1]).norm() <= 1e-12)
+            fail(cable, "path points " + std::to_string(k) + " ('" + f.path[k].body + "/" + f.path[k].point +
+                            "') and " + std::to_string(k + 1) + " ('" + f.path[k + 1].body + "/" +
+                            f.path[k + 1].point + "') coincide: the cable direction is undefined there");
+        require_profile(cable, "tension", f.tension);
+        if (f.tension.value < 0.0 || f.tension.start_value < 0.0) fail(cable, "tension must be >= 0 (a cable only pulls)");
+        if (f.damping != 0.0 || f.stiffness != 0.0) fail(cable, "a cable has no stiffness or damping");
+        r.body_a = r.path_bodies.front();
+        r.body_b = r.path_bodies.back();
+        break;
+      }
+    }
+    if (f.type == ForceType::Cable) {
+      for (size_t k = 0; k + 1 < r.path_bodies.size(); ++k) r.body_pairs.emplace_back(r.path_bodies[k], r.path_bodies[k + 1]);
+    } else {
+      r.body_pairs.emplace_back(r.body_a, r.body_b);
     }
     // A load or a body hold on ground would do nothing; a joint hold acts on both of the
     // joint's bodies, one of which may be ground.
@@ -383,6 +428,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     }
     inequalities_.push_back(r);
   }
+  grasp_indices_ = resolve_grasp_rule(*this);
 }
 
 Model Model::with_parameters(const std::map<std::string, double>& values) const {

@@ -92,6 +92,7 @@ KERNEL = {
     "joint_reaction": ("q", "lam", "joint"),
     "assemble": ("guess",),
     "project_velocities": ("q", "v"),
+    "evaluate_grasp": ("t", "q"),
 }
 PYTHON_NAME = {"wi": "w"}  # the binding's argument name
 
@@ -206,7 +207,9 @@ def kernel_valid_state(model_name, fname, data):
         return
     values = r if isinstance(r, tuple) else (r,)
     for value in values:
-        if isinstance(value, list):  # contact reports
+        if isinstance(value, og.GraspEvaluation):
+            assert math.isfinite(value.hold_force) and np.all(np.isfinite(value.net_force))
+        elif isinstance(value, list):  # contact reports
             assert all(math.isfinite(c.normal_force) and math.isfinite(c.gap) for c in value)
         elif fname != "joint_coordinates":  # a weld's coordinate is NaN by definition
             assert np.all(np.isfinite(value)), (fname, value)
@@ -268,7 +271,7 @@ def random_spec(draw):
         joints.append(f"j{i}")
     joint_names = mostly(st.sampled_from(joints), st.just("nojoint"), 15) if joints else st.just("nojoint")
     for i in range(draw(st.integers(0, 3))):
-        kind = draw(st.sampled_from(["spring", "linear", "actuator", "force", "torque", "hold"]))
+        kind = draw(st.sampled_from(["spring", "linear", "actuator", "force", "torque", "hold", "cable"]))
         if kind in ("spring", "hold") and not joints:
             kind = "linear"
         if kind == "spring":
@@ -278,6 +281,11 @@ def random_spec(draw):
         elif kind == "actuator":
             add("add_actuator", f"f{i}", *draw(ref_pair()), draw(positive), draw(number),
                 profile=draw(st.sampled_from(["constant", "linear", "smooth"])),
+                start_time=draw(number), end_time=draw(number))
+        elif kind == "cable":
+            path = list(draw(ref_pair())) + draw(st.lists(refs, max_size=2))
+            add("add_cable", f"f{i}", draw(mostly(st.just(path), st.sampled_from([[], "a/b", [1, 2]]))),
+                draw(positive), profile=draw(st.sampled_from(["constant", "smooth"])),
                 start_time=draw(number), end_time=draw(number))
         elif kind == "force":
             add("add_constant_force", f"f{i}", draw(st.sampled_from(sorted(sum((points[b] for b in bodies), []))
@@ -437,7 +445,7 @@ def random_model_solves(ops, data):
         except (ValueError, RuntimeError) as e:
             assert str(e)
             continue
-        assert r.status in ("settled", "not_settled", "failed", "converged", "not_converged", "infeasible"), r.status
+        assert isinstance(r.status, str) and r.status and isinstance(r.reason, str), (r.status, r.reason)
         assert not r.success or r.status in ("settled", "converged"), (r.status, r.success)
 
 
