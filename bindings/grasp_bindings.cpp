@@ -2,6 +2,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include "argument_checks.hpp"
 #include "bindings.hpp"
 #include "orthograsp/grasp.hpp"
 #include "orthograsp/model.hpp"
@@ -60,16 +61,16 @@ void bind_grasp(py::module_& m) {
         return std::string("<GraspEvaluation ") + grasp_verdict_name(e.verdict) + ": " + e.explanation + ">";
       });
 
-  auto spec = py::reinterpret_borrow<py::class_<ModelSpec>>(m.attr("ModelSpec"));
-  spec.def(
+  CheckedScope(py::reinterpret_borrow<py::class_<ModelSpec>>(m.attr("ModelSpec")))
+      .def(
           "set_grasp_rule",
           [](ModelSpec& s, const std::string& object_body, const py::dict& groups, double threshold, double ratio) {
             GraspRule r;
             r.object_body = object_body;
             for (const auto& item : groups) {
               GraspGroup g;
-              g.name = py::cast<std::string>(item.first);
-              g.contacts = py::cast<std::vector<std::string>>(item.second);
+              g.name = to_string(item.first, "argument 'groups' key");
+              g.contacts = to_string_sequence(item.second, "argument 'groups', entry '" + g.name + "'");
               r.required_groups.push_back(std::move(g));
             }
             r.contact_force_threshold = threshold;
@@ -84,9 +85,11 @@ void bind_grasp(py::module_& m) {
   auto model = py::reinterpret_borrow<py::class_<Model>>(m.attr("Model"));
   model.def_property_readonly("grasp", &Model::grasp, "the grasp rule (GraspRule)");
 
-  m.def(
+  CheckedScope(m).def(
       "evaluate_grasp",
-      [](const Model& md, double t, const Eigen::VectorXd& q, std::optional<Eigen::VectorXd> v) {
+      [](const Model& md, Time t, const Eigen::VectorXd& q, const std::optional<Eigen::VectorXd>& v) {
+        require_coordinates(md, q, "q");
+        if (v) require_coordinates(md, *v, "v");
         return v ? evaluate_grasp(md, t, q, *v) : evaluate_grasp(md, t, q);
       },
       py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v") = py::none(),

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "argument_checks.hpp"
 #include "bindings.hpp"
 #include "orthograsp/model.hpp"
 
@@ -115,15 +116,15 @@ JointSpec make_joint(const std::string& name, JointType type, const std::string&
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::class_<ModelSpec>(m, "ModelSpec",
-                        "Editable description of a planar multibody model (SI units). Freeze it with Model(spec).")
-      .def(py::init([](const std::string& name) {
+  CheckedScope(py::class_<ModelSpec>(m, "ModelSpec",
+                        "Editable description of a planar multibody model (SI units). Freeze it with Model(spec)."))
+      .def_init([](const std::string& name) {
              ModelSpec s;
              s.name = name;
              return s;
-           }),
+           },
            py::arg("name") = "model")
-      .def_readwrite("name", &ModelSpec::name)
+      .def_field("ModelSpec", "name", &ModelSpec::name)
       .def(
           "add_body",
           [](ModelSpec& s, const std::string& name, double mass, double inertia, const std::vector<double>& com) {
@@ -390,8 +391,8 @@ void bind_model(py::module_& m) {
                std::to_string(s.contacts.size()) + " contacts>";
       });
 
-  py::class_<Model>(m, "Model", "A validated, immutable model. Build it from a ModelSpec.")
-      .def(py::init<ModelSpec>(), py::arg("spec"))
+  CheckedScope(py::class_<Model>(m, "Model", "A validated, immutable model. Build it from a ModelSpec."))
+      .def_init([](const ModelSpec& spec) { return Model(spec); }, py::arg("spec"))
       .def_property_readonly("name", &Model::name)
       .def_property_readonly("spec", &Model::spec, "A copy of the editable description.")
       .def_property_readonly("num_bodies", &Model::num_bodies, "Including ground.")
@@ -410,16 +411,16 @@ void bind_model(py::module_& m) {
                                  b.row(k) << md.inequalities()[k].lower, md.inequalities()[k].upper;
                                return b;
                              })
-      .def("body_index", &Model::body_index, py::arg("name"))
+      .def("body_index", [](const Model& md, const std::string& name) { return md.body_index(name); }, py::arg("name"))
       .def("point_index",
            [](const Model& md, const std::string& ref) {
              const PointRef p = parse_point(ref);
              return md.point_index(p.body, p.point);
            },
            py::arg("ref"), "Index of point 'body/point'.")
-      .def("joint_index", &Model::joint_index, py::arg("name"))
-      .def("force_index", &Model::force_index, py::arg("name"))
-      .def("contact_index", &Model::contact_index, py::arg("name"))
+      .def("joint_index", [](const Model& md, const std::string& name) { return md.joint_index(name); }, py::arg("name"))
+      .def("force_index", [](const Model& md, const std::string& name) { return md.force_index(name); }, py::arg("name"))
+      .def("contact_index", [](const Model& md, const std::string& name) { return md.contact_index(name); }, py::arg("name"))
       .def("coordinate_index",
            [](const Model& md, const std::string& body) {
              const int c = md.bodies()[md.body_index(body)].coordinate;

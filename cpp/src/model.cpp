@@ -206,6 +206,24 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     require_nonnegative(what, "damping", f.damping);
     require_finite(what, "rest value", f.rest);
     if (std::isnan(f.release_time)) fail(what, "release time must not be NaN");
+    // Every numeric field finite, also those this type does not read: a NaN anywhere in a
+    // spec is an error in the spec.
+    const std::string who = f.type == ForceType::Cable ? "cable '" + f.name + "'" : what;
+    require_finite(who, "area", f.area);
+    require_finite(who, "pressure", f.pressure.value);
+    require_finite(who, "pressure start value", f.pressure.start_value);
+    require_finite(who, "ramp start time", f.pressure.start_time);
+    require_finite(who, "ramp end time", f.pressure.end_time);
+    require_finite(who, "tension", f.tension.value);
+    require_finite(who, "tension start value", f.tension.start_value);
+    require_finite(who, "tension ramp start time", f.tension.start_time);
+    require_finite(who, "tension ramp end time", f.tension.end_time);
+    require_finite(who, "force", f.force);
+    require_finite(who, "torque", f.torque);
+    require_finite(who, "target", f.target);
+    require_finite(who, "target angle", f.target_angle);
+    require_finite(who, "angular stiffness", f.angular_stiffness);
+    require_finite(who, "angular damping", f.angular_damping);
     switch (f.type) {
       case ForceType::JointSpringDamper:
       case ForceType::JointHold: {
@@ -220,6 +238,10 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
       case ForceType::PointActuator: {
         point_of(what, f.a, r.body_a, r.a);
         point_of(what, f.b, r.body_b, r.b);
+        // Two points of one body keep their distance: the element could only ever push
+        // along a fixed length, and along no direction at all if the points coincide.
+        if (r.body_a == r.body_b)
+          fail(what, "both its points are on body '" + bodies_[r.body_a].name + "', so its length never changes");
         if (f.type == ForceType::PointActuator) {
           require_positive(what, "area", f.area);
           require_profile(what, "pressure", f.pressure);
@@ -300,6 +322,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     r.a = s.a - com;
     r.b = s.b - com;
     r.radius = s.radius;
+    require_finite(what, "radius", s.radius);
     if (s.type == ShapeType::Circle) require_positive(what, "radius", s.radius);
     if (s.type == ShapeType::Segment && !((s.b - s.a).norm() > 1e-12)) fail(what, "segment has zero length");
     shapes_.push_back(r);
@@ -322,6 +345,11 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
     r.body_segment = shapes_[r.segment].body;
     if (r.body_circle == r.body_segment)
       fail(what, "both shapes are on body '" + bodies_[r.body_circle].name + "'");
+    // A second law on the same pair would count the same touch twice (F_hold doubled).
+    for (const ContactPair& other : contacts_)
+      if (other.circle == r.circle && other.segment == r.segment)
+        fail(what, "circle '" + c.circle + "' and segment '" + c.segment + "' are already paired by contact pair '" +
+                       other.name + "'");
     require_positive(what, "contact stiffness", c.law.stiffness);
     require_positive(what, "contact exponent", c.law.exponent);
     require_finite(what, "restitution", c.law.restitution);
@@ -332,6 +360,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
       if (!(c.law.onset_velocity_floor > 0.0)) fail(what, "onset velocity floor must be > 0 for a dissipative law");
     }
     require_nonnegative(what, "friction coefficient", c.friction.coefficient);
+    require_finite(what, "friction transition velocity", c.friction.transition_velocity);
     if (c.friction.coefficient > 0.0) require_positive(what, "friction transition velocity", c.friction.transition_velocity);
     r.law = c.law;
     r.friction = c.friction;
