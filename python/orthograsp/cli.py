@@ -45,8 +45,9 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--models", default="static,dynamic",
                    help="comma-separated model kinds or series (static, dynamic, dynamic_stiff)")
     s.add_argument("--jobs", type=int, default=1, help="cases solved in parallel threads")
-    s.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
-                   help="static multistart: fast (default) or exhaustive (every start; the reference)")
+    s.add_argument("--starts", choices=("fast", "exhaustive"), default=None,
+                   help="static multistart: fast or exhaustive (every start; the reference); default: the "
+                        "concept's [static.multistart] search, else fast")
     s.add_argument("--concept", default="exemplary", help="concept file or shipped name (default exemplary)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -55,8 +56,9 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--model", choices=("static", "dynamic"), default="static")
     v.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter (repeatable)")
     v.add_argument("--json", action="store_true", help="print one JSON object")
-    v.add_argument("--starts", choices=("fast", "exhaustive"), default="fast",
-                   help="static multistart: fast (default) or exhaustive (every start; the reference)")
+    v.add_argument("--starts", choices=("fast", "exhaustive"), default=None,
+                   help="static multistart: fast or exhaustive (every start; the reference); default: the "
+                        "concept's [static.multistart] search, else fast")
     v.add_argument("--out", help="also draw the equilibrium into this PNG file")
     v.add_argument("--sensitivities", action="store_true",
                    help="static model: add d(metric)/d(parameter) for every parameter (implicit function theorem "
@@ -176,7 +178,9 @@ def _cmd_study(args) -> int:
 def _multistart_option(starts: str):
     """--starts: the StaticOptions override for the static multistart mode."""
     from . import _core
-    return {"multistart": _core.MultistartMode.Exhaustive} if starts == "exhaustive" else None
+    if starts is None:
+        return None  # the concept's [static.multistart] search, else the kernel's default (fast)
+    return {"multistart": _core.MultistartMode.Exhaustive if starts == "exhaustive" else _core.MultistartMode.Fast}
 
 
 def _cmd_solve(args) -> int:

@@ -235,6 +235,9 @@ def static_options(built: Built, overrides: Optional[Mapping[str, Any]] = None) 
     for key in ("backend", "tolerance", "kkt_tolerance", "constraint_tolerance"):
         if getattr(rc.static, key) is not None:
             values[key] = getattr(rc.static, key)
+    if rc.static.search is not None:
+        values["multistart"] = {"fast": _core.MultistartMode.Fast, "exhaustive": _core.MultistartMode.Exhaustive}[
+            rc.static.search]
     opts = _set_options(_core.StaticOptions(), values, "StaticOptions")
     return _set_options(opts, overrides or {}, "StaticOptions")
 

@@ -97,7 +97,7 @@ def small_study_concept(tmp_path) -> Path:
 
 def study_cmd(concept, out):
     return [sys.executable, "-m", "orthograsp", "study", "--concept", str(concept), "--models", "static",
-            "--out", str(out), "--no-progress"]
+            "--out", str(out), "--no-progress", "--starts", "exhaustive"]  # ~1 s a case: room for the kill
 
 
 def data_rows(out):
@@ -114,7 +114,7 @@ def wait_for(cond, proc, limit=600.0):
             raise AssertionError(f"the run ended early: {proc.returncode}: {proc.stderr.read()}")
         if time.monotonic() - t0 > limit:
             raise AssertionError("gave up waiting")
-        time.sleep(0.05)
+        time.sleep(0.01)
 
 
 EXPECTED_KEYS = {("static", "50", "60", "1e+09"), ("static", "50", "67.5", "1e+09"), ("static", "50", "75", "1e+09")}
@@ -135,9 +135,11 @@ def test_study_second_run_refused_kill_resume_and_repairs(tmp_path):
     first = subprocess.Popen(study_cmd(concept, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         wait_for(lambda: (out / "results.csv").exists(), first)  # the header is written under the lock
+        first.send_signal(signal.SIGSTOP)  # frozen while it holds the lock, whatever the machine's speed
         second = subprocess.run(study_cmd(concept, out), capture_output=True, text=True, timeout=120)
         assert second.returncode != 0
         assert "another orthograsp run is writing into this directory" in second.stderr
+        first.send_signal(signal.SIGCONT)
         wait_for(lambda: len(data_rows(out)) >= 1, first)
         first.send_signal(signal.SIGKILL)  # kill -9 mid-run: after a row, before the last
         first.wait(timeout=60)

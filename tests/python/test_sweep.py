@@ -93,7 +93,8 @@ def test_thread_pool_and_dask_cluster_give_the_same_rows(tmp_path):
 
 
 def sweep_cmd(out):
-    return [sys.executable, "-m", "orthograsp", "sweep", "exemplary", "--model", "static", "--grid",
+    # the dynamic model: ~0.2 s a case, so the stop below lands between rows
+    return [sys.executable, "-m", "orthograsp", "sweep", "exemplary", "--model", "dynamic", "--grid",
             "L_T_mm=50:50:1", "D_obj_mm=60:75:3", "--out", str(out), "--no-progress"]
 
 
@@ -111,7 +112,8 @@ def test_killed_and_restarted_sweep_has_exactly_the_expected_rows(tmp_path):
         while n_rows(out) < 1:
             assert proc.poll() is None, proc.stderr.read()
             assert time.monotonic() - t0 < 600
-            time.sleep(0.05)
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGSTOP)  # frozen mid-run, still holding the lock
         busy = subprocess.run(sweep_cmd(out), capture_output=True, text=True, timeout=120)
         assert busy.returncode == 1 and "another orthograsp run is writing" in busy.stderr
         proc.send_signal(signal.SIGKILL)
@@ -122,7 +124,7 @@ def test_killed_and_restarted_sweep_has_exactly_the_expected_rows(tmp_path):
     assert 1 <= n_rows(out) < 3 and not (out / "results.parquet").exists()
     done = subprocess.run(sweep_cmd(out), capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr
-    assert "3 cases: 3 converged" in done.stdout
+    assert "3 cases: 3 settled" in done.stdout
     df = read_results(out)
     assert sorted(df["D_obj_mm"]) == [60.0, 67.5, 75.0] and (df["L_T_mm"] == 50).all()
     assert df["success"].all()

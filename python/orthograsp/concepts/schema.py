@@ -225,6 +225,7 @@ class RStatic:
     kkt_tolerance: Optional[float]
     constraint_tolerance: Optional[float]
     starts: List[Tuple[float, float]]  # object centres, m (the grid placed at [start].object)
+    search: Optional[str] = None  # "fast" | "exhaustive"; None: the kernel's default (fast)
 
 
 @dataclass
@@ -1058,7 +1059,8 @@ def _read_static(r, table, variables, units, base_object) -> RStatic:
     ctol = (r.number(t, "constraint_tolerance", "static", DIMENSIONLESS, positive=True)
             if "constraint_tolerance" in t else None)
     ms = r.table(t["multistart"], "static.multistart")
-    r.keys(ms, "static.multistart", ("x", "y", "keep"), ("x", "y"))
+    r.keys(ms, "static.multistart", ("x", "y", "keep", "search"), ("x", "y"))
+    search = r.string(ms, "search", "static.multistart", ("fast", "exhaustive")) if "search" in ms else None
     # the grid is given as offsets from [start].object, in the length unit
     dxs, dys = _grid(r, ms["x"], "static.multistart.x"), _grid(r, ms["y"], "static.multistart.y")
     ox, oy = base_object[0] / units["length"], base_object[1] / units["length"]
@@ -1082,7 +1084,7 @@ def _read_static(r, table, variables, units, base_object) -> RStatic:
         raise r.error("static.multistart", "the grid and keep rules leave no start")
     if len(starts) > limits.MAX_STARTS:
         raise r.error("static.multistart", f"{len(starts)} starts exceed the limit of {limits.MAX_STARTS}")
-    return RStatic(backend, stages, fixed, tol, kkt, ctol, starts)
+    return RStatic(backend, stages, fixed, tol, kkt, ctol, starts, search)
 
 
 def _read_dynamic(r, table) -> RDynamic:
