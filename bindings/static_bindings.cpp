@@ -76,8 +76,11 @@ void bind_static(py::module_& m) {
                      "Ipopt: start each continuation stage from the previous stage's multipliers")
       .def_field("StaticOptions", "fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
       .def_field("StaticOptions", "stability_tolerance", &StaticOptions::stability_tolerance)
-      .def_field("StaticOptions", "multistart", &StaticOptions::multistart,
-                 "MultistartMode.Fast or MultistartMode.Exhaustive")
+      // An enum: pybind11's own conversion (a TypeError naming the expected MultistartMode).
+      .def_property(
+          "multistart", [](const StaticOptions& o) { return o.multistart; },
+          [](StaticOptions& o, MultistartMode mode) { o.multistart = mode; },
+          "MultistartMode.Fast or MultistartMode.Exhaustive")
       .def_field("StaticOptions", "max_starts", &StaticOptions::max_starts, "more starts raise ValueError")
       .def_field("StaticOptions", "max_total_wall_time", &StaticOptions::max_total_wall_time,
                  "s per solve (all starts and stages); status 'time_limit' when reached")
