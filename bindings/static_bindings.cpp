@@ -76,10 +76,15 @@ void bind_static(py::module_& m) {
                      "Ipopt: start each continuation stage from the previous stage's multipliers")
       .def_field("StaticOptions", "fixed_coordinates", &StaticOptions::fixed_coordinates, "indices into q kept at the start")
       .def_field("StaticOptions", "stability_tolerance", &StaticOptions::stability_tolerance)
-      // An enum: pybind11's own conversion (a TypeError naming the expected MultistartMode).
+      // An enum: checked here, since the checked-field converter takes registered classes only.
       .def_property(
           "multistart", [](const StaticOptions& o) { return o.multistart; },
-          [](StaticOptions& o, MultistartMode mode) { o.multistart = mode; },
+          [](StaticOptions& o, const py::object& value) {
+            if (!py::isinstance<MultistartMode>(value))
+              throw py::type_error("StaticOptions.multistart: expected an orthograsp.MultistartMode (Fast or "
+                                   "Exhaustive), got " + std::string(py::str(py::type::of(value).attr("__name__"))));
+            o.multistart = value.cast<MultistartMode>();
+          },
           "MultistartMode.Fast or MultistartMode.Exhaustive")
       .def_field("StaticOptions", "max_starts", &StaticOptions::max_starts, "more starts raise ValueError")
       .def_field("StaticOptions", "max_total_wall_time", &StaticOptions::max_total_wall_time,

@@ -22,11 +22,9 @@ def pendulum():
 def test_empty_model_raises(linear_solver):
     o = og.DynamicOptions()
     o.linear_solver = linear_solver
-    solver = og.DynamicSolver(og.Model(og.ModelSpec()), o)
-    with pytest.raises(ValueError, match="no moving body"):
-        solver.solve(np.zeros(0))
-    with pytest.raises(ValueError, match="no moving body"):
-        solver.simulate(np.zeros(0), None, 1.0)
+    # refused where it is built (the API boundary); the solver's own check is a ctest
+    with pytest.raises(ValueError, match="no bodies besides ground"):
+        og.DynamicSolver(og.Model(og.ModelSpec()), o)
 
 
 def test_wall_time_limit():

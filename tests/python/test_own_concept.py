@@ -224,5 +224,5 @@ def test_f_hold_is_the_kernels_at_the_final_state(dynamic_result, static_result)
         assert r.row()["F_hold_N"] == r.metrics.F_hold_N
     v = og.evaluate_grasp(dynamic_result.built.model, dynamic_result.time, dynamic_result.q, dynamic_result.v)
     assert v.hold_force == dynamic_result.metrics.F_hold_N
-    with pytest.raises(ValueError, match="v must be finite"):
+    with pytest.raises(ValueError, match="argument 'v': has 2 entries"):
         og.evaluate_grasp(dynamic_result.built.model, dynamic_result.time, dynamic_result.q, np.zeros(2))
