@@ -62,8 +62,12 @@ GRID = {"L_T_mm": (40.0, 60.0, 2), "D_obj_mm": (60.0, 75.0, 2)}
 
 
 def same_rows(a: pd.DataFrame, b: pd.DataFrame):
+    """The same rows, in whatever order (the CSV is in completion order; the returned frame and
+    the parquet are in plan order, which the test asserts separately)."""
     cols = [c for c in a.columns if c != "solve_time_s"]
-    pd.testing.assert_frame_equal(a[cols].reset_index(drop=True), b[cols].reset_index(drop=True), check_exact=True)
+    by = ["L_T_mm", "D_obj_mm"]
+    pd.testing.assert_frame_equal(a[cols].sort_values(by).reset_index(drop=True),
+                                  b[cols].sort_values(by).reset_index(drop=True), check_exact=True)
 
 
 @pytest.mark.slow
@@ -82,6 +86,7 @@ def test_thread_pool_and_dask_cluster_give_the_same_rows(tmp_path):
         dask = orthograsp.sweep("exemplary", "static", grid=GRID, out=tmp_path / "dask",
                                 scheduler=cluster.scheduler_address, progress=False)
     same_rows(threads, dask)
+    assert list(zip(dask["L_T_mm"], dask["D_obj_mm"])) == [(40, 60), (40, 75), (60, 60), (60, 75)]  # plan order
     same_rows(pd.read_parquet(tmp_path / "dask" / "results.parquet"), dask)
     same_rows(read_results(tmp_path / "threads"), threads)
     # resuming a complete sweep solves nothing and returns the same rows
