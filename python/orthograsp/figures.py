@@ -7,7 +7,7 @@ The backend is the caller's (matplotlib's default, or MPLBACKEND); the CLI picks
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
@@ -16,7 +16,7 @@ from matplotlib.patches import Circle, Polygon
 
 from . import _core
 
-__all__ = ["draw_configuration", "save_configuration", "configurations_figure", "ROLE_COLOURS", "body_colour"]
+__all__ = ["draw_configuration", "save_configuration", "ROLE_COLOURS", "body_colour"]
 
 ROLE_COLOURS = {"hand": "#f2c9a0", "orthosis": "#d62728", "object": "#9ecae1", "ground": "#bbbbbb", "": "#cccccc"}
 
@@ -119,24 +119,3 @@ def save_configuration(built, q, path, title: str = "", contacts: Optional[Seque
     plt.close(fig)
 
 
-def configurations_figure(panels: Sequence[dict], path, columns: int = 9):
-    """panels: dicts with built, q, title and contacts. One panel per equilibrium, all on
-    the same axis limits (the union of the panels' extents)."""
-    n = max(len(panels), 1)
-    cols = min(columns, n)
-    rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(2.2 * cols, 2.0 * rows), squeeze=False)
-    for ax in axes.flat:
-        ax.axis("off")
-    ext = np.array([_extent(p["built"].rc, p["built"].model, np.asarray(p["q"], dtype=float),
-                            p["built"].rc.roles.object) for p in panels])
-    limits = [ext[:, 0].min(), ext[:, 1].max(), ext[:, 2].min(), ext[:, 3].max()]
-    for ax, p in zip(axes.flat, panels):
-        ax.axis("on")
-        draw_configuration(ax, p["built"], p["q"], contacts=p.get("contacts"), title=p.get("title", ""),
-                           force_scale_mm_per_N=0.5, limits=limits)
-    fig.suptitle("Equilibria; arrows = contact forces on the object (0.5 mm/N)",
-                 fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

@@ -9,7 +9,6 @@ interfaces (green), both at the same scale in mm per N.
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Dict, List, Mapping, Optional, Sequence
 
@@ -20,25 +19,13 @@ from matplotlib.patches import Circle, Polygon
 
 from . import _core
 from .figures import ROLE_COLOURS, body_colour
+from .figures import _body_frame as _frame, _rot  # one body-frame rule for every drawing
 
 __all__ = ["configuration_extent", "draw_state", "hand_outlines", "save_state", "series_sheets", "SHEET_SHAPE"]
 
 SHEET_SHAPE = (3, 3)
 PANEL_IN = (4.2, 3.6)  # inches per panel at 100 dpi: 420 x 360 px, 8-pt labels stay readable
 CONTACT_ARROW, INTERFACE_ARROW = "#d62728", "#2ca02c"
-
-
-def _rot(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s], [s, c]])
-
-
-def _frame(rc, model, q, body):
-    if body == "ground":
-        return np.zeros(2), 0.0
-    i = model.coordinate_index(body)
-    a = float(q[i + 2])
-    return np.asarray(q[i:i + 2]) - _rot(a) @ np.asarray(rc.bodies[body].com), a
 
 
 def _body_role(rc, name: str) -> str:
