@@ -201,10 +201,20 @@ def _compiled_cached(text: str) -> Tuple[Compiled, int]:
         raise ExpressionError(f"expression {text!r} is nested too deeply") from None
 
 
+# Texts already checked and compiled -> (function, operations): a study resolves the same
+# few hundred expressions for every case, so the type, length and syntax checks run once per text.
+_READY: Dict[str, Tuple[Compiled, int]] = {}
+
+
 def evaluate(text: str, variables: Mapping[str, float]) -> float:
     """Evaluate ``text`` with ``variables``; returns a float (booleans become 0.0/1.0)."""
-    _parse(text)  # type and length checks
-    fn, operations = _compiled_cached(text.strip())
+    ready = _READY.get(text) if type(text) is str else None
+    if ready is None:
+        _parse(text)  # type and length checks
+        ready = _compiled_cached(text.strip())
+        if len(_READY) < 4096:
+            _READY[text] = ready
+    fn, operations = ready
     if operations > MAX_EXPRESSION_OPERATIONS:
         raise ExpressionError(f"more than {MAX_EXPRESSION_OPERATIONS} operations ({operations})")
     try:

@@ -111,6 +111,8 @@ def magnitude_problem(x: float) -> str:
     """Why the number x is not acceptable ('' when it is): NaN, or finite beyond
     ±MAX_MAGNITUDE. Infinities pass (fields that must be finite say so themselves).
     Integers of any size are compared exactly (no conversion that could overflow)."""
+    if type(x) is float and -MAX_MAGNITUDE <= x <= MAX_MAGNITUDE:  # the common case (NaN fails it)
+        return ""
     if isinstance(x, int):
         if abs(x) > MAX_MAGNITUDE:
             return f"magnitude about 1e{int(abs(x).bit_length() * 0.30103)} exceeds the limit of {MAX_MAGNITUDE:g}"

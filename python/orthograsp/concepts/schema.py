@@ -1069,15 +1069,19 @@ def _read_static(r, table, variables, units, base_object) -> RStatic:
         raise r.error("static.multistart", f"the grid has {len(dxs)} x {len(dys)} = {len(dxs) * len(dys)} points, "
                                            f"more than the limit of {limits.MAX_GRID_POINTS}")
     starts = []
+    env = dict(variables)  # one environment, its grid variables updated per point
     for dy in dys:
         for dx in dxs:
             x, y = ox + dx, oy + dy
+            env.update(x=x, y=y, dx=dx, dy=dy)
             ok = True
             for i, rule in enumerate(keep):
                 try:
-                    ok = ok and bool(evaluate(rule, {**variables, "x": x, "y": y, "dx": dx, "dy": dy}))
+                    ok = bool(evaluate(rule, env))
                 except ExpressionError as exc:
                     raise r.error(f"static.multistart.keep[{i}]", str(exc)) from None
+                if not ok:
+                    break
             if ok:
                 starts.append((x * units["length"], y * units["length"]))
     if not starts:
