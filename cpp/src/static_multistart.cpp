@@ -1,12 +1,17 @@
-// Multistart over initial positions of one body (the object). All starts advance through
-// the continuation stages in lockstep, so that starts that reached the same point are
-// merged after every stage (the rest of their path is identical) and starts whose object
-// touches nothing stop early; each stage's starts run on a thread pool.
+// Multistart over initial positions of one body (the object).
+// Exhaustive: all starts advance through the continuation stages in lockstep, so that
+// starts that reached the same point are merged after every stage (the rest of their path
+// is identical) and starts whose object touches nothing stop early; each stage's starts run
+// on a thread pool.
+// Fast: the starts run one by one, nearest the placement first, each through its own
+// chain, until one ends in a stable grasp; extra threads only run the next starts ahead.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <atomic>
+#include <functional>
 #include <mutex>
+#include <thread>
 
 #include "orthograsp/assembly.hpp"
 #include "orthograsp/static_problem.hpp"
@@ -106,21 +111,23 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
   const double energy_scale = options_.energy_scale > 0.0 ? options_.energy_scale
                                                           : reference_energy(model_, q0, options_.length_scale);
   const int final_stage = static_cast<int>(chain_.size()) - 1;
-  int pruned = 0, assembly_failures = 0, converged_starts = 0;
+  int converged_starts = 0;
+  std::vector<int> pruned_of(num_starts, 0);  // starts pruned, counted at the state that stopped
+  std::vector<char> counted(num_starts, 0);   // the starts whose work is this result's
 
-  // Runs a batch of starts through the chain in lockstep (merging after every stage);
-  // returns the distinct states left at the end.
-  auto run_chain = [&](const std::vector<int>& batch) {
+  // Runs a batch of starts through the chain in lockstep (merging after every stage) on
+  // `threads` threads; returns the distinct states left at the end. `cancelled` is asked
+  // between stages: when it says so the batch stops and nothing is returned.
+  auto run_chain = [&](const std::vector<int>& batch, int threads, const std::function<bool()>& cancelled) {
     std::vector<int> alive;
-    for (int i : batch) {
+    for (int i : batch)
       if (assembled[i]) alive.push_back(i);
-      else ++assembly_failures;
-    }
     for (int k = 0; k <= final_stage && !out_of_time; ++k) {
+      if (cancelled && cancelled()) return std::vector<int>{};
       std::vector<int> running;
       for (int i : alive)
         if (!states[i].settled) running.push_back(i);
-      parallel_for(static_cast<int>(running.size()), options_.threads, [&](int t) {
+      parallel_for(static_cast<int>(running.size()), threads, [&](int t) {
         StageState& s = states[running[t]];
         if (elapsed() > options_.max_total_wall_time) {
           out_of_time = true;
@@ -138,23 +145,32 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
           if (!states[i].settled && states[i].last.backend_success && !object_touched(chain_[k], states[i].q, body)) {
             states[i].settled = true;
             states[i].notes += "pruned after stage " + std::to_string(k) + ": the object touches nothing; ";
-            pruned += states[i].starts;
+            pruned_of[i] += states[i].starts;
           }
       alive = merge_states(states, alive, options_.merge_tolerance);
     }
     return alive;
   };
 
-  // Verifies the end states at the model as given and adds each distinct point to r.minima.
+  // The end states verified at the model as given (independent of each other: may run in parallel).
+  auto finish_all = [&](const std::vector<int>& alive, int threads) {
+    std::vector<Result> batch(alive.size());
+    parallel_for(static_cast<int>(alive.size()), threads, [&](int t) {
+      batch[t] = finish_static_result(model_, states[alive[t]], options_, energy_scale, final_stage);
+    });
+    return batch;
+  };
+  auto holds_stably = [&](const Result& f) {
+    return f.success && f.stability.stable && evaluate_grasp(rule_model, kStaticTime, f.q).holds;
+  };
+
+  // Adds each verified end state to r.minima (in the order given: the order decides nothing
+  // but the minima's numbering).
   Result r;
   std::vector<Result> finals;           // one per distinct end state
   std::vector<int> minimum_of;          // finals -> r.minima index (-1: did not converge)
   std::vector<int> final_state;         // finals -> state index
-  auto collect = [&](const std::vector<int>& alive) {
-    std::vector<Result> batch(alive.size());
-    parallel_for(static_cast<int>(alive.size()), options_.threads, [&](int t) {
-      batch[t] = finish_static_result(model_, states[alive[t]], options_, energy_scale, final_stage);
-    });
+  auto collect = [&](const std::vector<int>& alive, std::vector<Result> batch) {
     for (size_t t = 0; t < alive.size(); ++t) {
       finals.push_back(std::move(batch[t]));
       final_state.push_back(alive[t]);
@@ -185,40 +201,87 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
     }
   };
 
-  int starts_run = 0;
+  int starts_run = 0, starts_discarded = 0;
   if (!fast) {
     // Exhaustive: every start through every stage.
     parallel_for(num_starts, options_.threads, assemble_start);
     std::vector<int> all(num_starts);
     for (int i = 0; i < num_starts; ++i) all[i] = i;
-    collect(run_chain(all));
+    const std::vector<int> alive = run_chain(all, options_.threads, nullptr);
+    collect(alive, finish_all(alive, options_.threads));
     starts_run = num_starts;
+    std::fill(counted.begin(), counted.end(), 1);
   } else {
     // Fast: starts in order of distance from the object's position in q0 (the concept's
-    // placement), one batch of `threads` starts at a time, until a batch ends with a
-    // stable point that holds the object. Later starts are not run (starts_skipped).
+    // placement), each through its own chain, until one ends at a stable point that holds
+    // the object. Later starts are not run (starts_skipped).
     const Eigen::Vector2d placed(q0[model_.bodies()[body].coordinate], q0[model_.bodies()[body].coordinate + 1]);
     std::vector<int> order(num_starts);
     for (int i = 0; i < num_starts; ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       return (starts.row(a).transpose() - placed).squaredNorm() < (starts.row(b).transpose() - placed).squaredNorm();
     });
-    const int batch_size = std::max(1, options_.threads);
-    for (int first = 0; first < num_starts && !out_of_time; first += batch_size) {
-      std::vector<int> batch(order.begin() + first, order.begin() + std::min(num_starts, first + batch_size));
-      parallel_for(static_cast<int>(batch.size()), options_.threads, [&](int t) { assemble_start(batch[t]); });
-      collect(run_chain(batch));
-      starts_run += static_cast<int>(batch.size());
-      bool found = false;
-      for (const Minimum& mn : r.minima) found = found || (mn.holds_object && mn.stability.stable);
-      if (found) break;
+    // With threads > 1 the next starts run ahead, speculatively: the first start in order
+    // that holds stably decides, a later start still running stops at its next stage, and
+    // the later starts' results are dropped. So the answer (and every statistic but the
+    // time) is the one-thread answer; only the wall time changes.
+    std::vector<std::vector<int>> ends(num_starts);
+    std::vector<std::vector<Result>> verified(num_starts);
+    std::vector<char> ran(num_starts, 0);
+    std::atomic<int> decided{num_starts};  // position in `order` of the first stable grasp found
+    std::atomic<int> next{0};
+    auto run_position = [&](int pos) {
+      const int i = order[pos];
+      assemble_start(i);
+      ran[pos] = 1;
+      ends[pos] = run_chain(std::vector<int>{i}, 1, [&] { return decided.load() < pos; });
+      if (decided.load() < pos) {
+        ran[pos] = 2;  // cancelled or overtaken: dropped
+        return;
+      }
+      verified[pos] = finish_all(ends[pos], 1);
+      bool holds = false;
+      for (const Result& f : verified[pos]) holds = holds || holds_stably(f);
+      if (holds)
+        for (int seen = decided.load(); pos < seen && !decided.compare_exchange_weak(seen, pos);) {
+        }
+    };
+    auto worker = [&]() {
+      for (int pos = next++; pos < num_starts && pos < decided && !out_of_time; pos = next++) run_position(pos);
+    };
+    // The nearest start usually decides: it runs alone; the others run ahead only after it.
+    if (num_starts > 0) run_position(next++);
+    const int workers = std::max(1, std::min(options_.threads, num_starts - 1));
+    std::vector<std::thread> pool;
+    if (decided == num_starts && !out_of_time)
+      for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    // In order, up to the deciding start; starts after it ran only speculatively.
+    const int last = std::min(decided.load(), num_starts - 1);
+    for (int pos = 0; pos < num_starts; ++pos) {
+      if (!ran[pos]) continue;
+      if (pos > last || ran[pos] == 2) {
+        ++starts_discarded;
+        continue;
+      }
+      collect(ends[pos], std::move(verified[pos]));
+      counted[order[pos]] = 1;
+      ++starts_run;
     }
   }
+  int pruned = 0, assembly_failures = 0;
+  for (int i = 0; i < num_starts; ++i)
+    if (counted[i]) {
+      pruned += pruned_of[i];
+      assembly_failures += assembled[i] ? 0 : 1;
+    }
 
   std::map<std::string, double> totals;
   int kept_starts = 0;
-  for (const StageState& s : states)
-    for (const auto& [key, value] : s.statistics) totals[key] += value;
+  for (int i = 0; i < num_starts; ++i)
+    if (counted[i])
+      for (const auto& [key, value] : states[i].statistics) totals[key] += value;
   for (const Minimum& mn : r.minima)
     if (mn.holds_object) kept_starts += mn.starts;
 
@@ -270,6 +333,7 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
   r.statistics["starts_tried"] = starts_run;
   r.statistics["starts_given"] = num_starts;
   r.statistics["starts_skipped"] = num_starts - starts_run;
+  r.statistics["starts_speculative"] = starts_discarded;  // run ahead on another thread, then dropped
   r.statistics["starts_assembled"] = starts_run - assembly_failures;
   r.statistics["fast"] = fast ? 1.0 : 0.0;
   r.statistics["starts_converged"] = converged_starts;

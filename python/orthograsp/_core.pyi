@@ -280,7 +280,7 @@ class StaticOptions:
     warm_start: bool             # Ipopt: each stage starts from the last stage's multipliers (True)
     fixed_coordinates: List[int]   # indices into q kept at their start value
     stability_tolerance: float   # relative, neutral band of the reduced Hessian (1e-9)
-    threads: int                 # multistart worker threads (Ipopt with MUMPS is serialised)
+    threads: int                 # multistart worker threads; the fast path's answer does not depend on them (Ipopt with MUMPS is serialised)
     merge_tolerance: float       # m / rad, two end points closer are one minimum (1e-6)
     prune_starts: bool           # stop continuing starts whose object touches nothing
     def __init__(self) -> None: ...

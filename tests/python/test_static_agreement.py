@@ -15,6 +15,9 @@ import numpy as np
 import pytest
 
 import static_agreement as sa
+from orthograsp import _core
+from orthograsp.concepts import build, exemplary
+from orthograsp.engine import static_options
 
 SUBSET_SEED = 8
 SUBSET_SIZE = 40
@@ -41,3 +44,42 @@ def test_fast_selects_the_exhaustive_grasp(design):
     assert why is None, why
     if fast["status"] == "converged":
         assert fast["F_hold_N"] > 0.0
+
+
+def _threads_run(design, threads, far_first=False):
+    """The fast multistart on `threads` threads. far_first: the placement (which orders the
+    starts) moved far out of the hand, with 6 starts there in front of the concept's, so that
+    the first starts hold nothing and the deciding one is not the first."""
+    built = build(exemplary(**design), "static")
+    opts = static_options(built, {"multistart": _core.MultistartMode.Fast, "threads": threads})
+    starts = np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
+    q0 = np.array(built.q0, dtype=float)
+    if far_first:
+        k = built.model.coordinate_index(built.rc.roles.object)
+        far = np.array([0.0, -0.6])  # m: 0.6 m below the palm, out of every finger's reach
+        q0[k:k + 2] = far
+        starts = np.vstack([far + 0.01 * np.array([[i, j] for i in range(3) for j in range(2)]), starts])
+    return _core.StaticSolver(built.model, opts).solve_multistart(q0, starts)
+
+
+def _untimed(statistics):
+    return {k: v for k, v in dict(statistics).items() if "time" not in k and k != "starts_speculative"}
+
+
+@pytest.mark.parametrize("design, far_first", [
+    ({"L_T_mm": 50, "D_obj_mm": 67.5}, False),                       # the first start decides
+    ({"L_T_mm": 50, "D_obj_mm": 67.5}, True),                        # a later start decides
+    ({"L_T_mm": 36.99, "D_obj_mm": 57.9, "pressure_MPa": 1.31}, False),  # holds nothing: every start runs
+])
+def test_fast_answer_does_not_depend_on_threads(design, far_first):
+    """Extra threads only run the next starts ahead; the answer is the one-thread answer,
+    bit for bit, and so is every statistic but the times."""
+    one, two = _threads_run(design, 1, far_first), _threads_run(design, 2, far_first)
+    assert one.status == two.status
+    assert np.array_equal(np.asarray(one.q), np.asarray(two.q))
+    assert one.grasp.hold_force == two.grasp.hold_force
+    assert len(one.minima) == len(two.minima)
+    assert _untimed(one.statistics) == _untimed(two.statistics)
+    assert one.statistics["starts_speculative"] == 0
+    if far_first:
+        assert one.status == "converged" and one.statistics["starts_tried"] > 6  # the far starts held nothing

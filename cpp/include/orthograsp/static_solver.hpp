@@ -78,7 +78,11 @@ struct StaticOptions {
   MultistartMode multistart = MultistartMode::Fast;
   int max_starts = 10000;            // more rows in `starts` is an error (std::invalid_argument)
   double max_total_wall_time = 120.0;  // s per solve, all starts and stages: status "time_limit" when hit
-  int threads = 1;                   // NB: Ipopt calls with MUMPS are serialised (not thread-safe)
+  // Worker threads. Exhaustive: the starts of each stage in parallel. Fast: after the nearest
+  // start, the next ones run ahead on the other threads and are dropped once an earlier one
+  // decides (statistic starts_speculative), so the result does not depend on `threads`.
+  // NB: Ipopt calls with MUMPS are serialised (not thread-safe).
+  int threads = 1;
   double merge_tolerance = 1e-6;     // m / rad: two solutions closer than this are one
   bool prune_starts = true;          // stop continuing starts whose object touches nothing
 };
