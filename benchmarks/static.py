@@ -7,10 +7,11 @@ Sections, in one run:
      case, iterations, backend calls, the ratio;
   2. cold vs warm: D_obj_mm 55 -> 80 in 0.5 mm steps (L_T = 50): cold fast solves vs
      StaticSolver.solve_warm from the previous case, and whether they agree;
-  3. threads: the fast and exhaustive multistart with threads = 1 and 2, and the 9-case
-     study solved by 1 and 2 Python threads (cases in parallel);
-  4. load: the 9 fast cases quiet and with one competing busy process that this script
-     starts and stops;
+  3. threads: one case's multistart with StaticOptions.threads = 1 and 2 (fast on a
+     one-start case and on a design that runs every start; exhaustive);
+  4. load: quiet, then with 1 and 2 competing busy processes that this script starts and
+     stops: the fast case's median, and the 9-case static study as `orthograsp study
+     --models static --jobs 1|2` runs it (no figures), with the 2-job speed-up;
   5. the 9-case static study (solve.solve_static, the study's call) total solve time;
   6. agreement (skipped with --quick): fast vs exhaustive on the 27 study cases and the
      220 random designs of tests/data/static_random_designs.json; every difference is
@@ -25,7 +26,7 @@ import statistics
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +37,7 @@ import orthograsp as og  # noqa: E402
 import static_agreement as sa  # noqa: E402
 from orthograsp.concepts import build, exemplary  # noqa: E402
 from orthograsp.engine import evaluate, static_options  # noqa: E402
+from orthograsp.study import run_study  # noqa: E402
 
 STUDY = [(lt, d) for lt in (40, 50, 60) for d in (60, 67.5, 75)]
 
@@ -105,45 +107,77 @@ def warm_sweep():
     print("warm == cold on every case" if not disagree else "warm differs from cold:\n  " + "\n  ".join(disagree))
 
 
+NO_GRASP = {"L_T_mm": 36.99, "D_obj_mm": 57.9, "pressure_MPa": 1.31}  # holds nothing: every start runs
+
+
 def threads_table(repeat):
-    print("\n== 3. threads")
-    for mode in ("fast", "exhaustive"):
+    print("\n== 3. threads (StaticOptions.threads: one case's starts)")
+    for mode, params, label in (("fast", {}, "L_T 50, D 67.5"), ("fast", NO_GRASP, "a design that holds nothing"),
+                                ("exhaustive", {}, "L_T 50, D 67.5")):
         row = []
         for threads in (1, 2):
-            solver, q0, starts = case(mode, threads=threads)
+            solver, q0, starts = case(mode, threads=threads, **params)
             tmin, tmed, _ = timed(lambda: solver.solve_multistart(q0, starts), repeat if mode == "fast" else 1)
-            row.append(tmin)
-            print(f"{mode:>10} multistart, threads={threads}: {tmin * 1e3:8.1f} ms (median {tmed * 1e3:.1f})")
-        print(f"{mode:>10} speed-up with 2 threads: {row[0] / row[1]:.2f}x")
-    builts = [build(exemplary(L_T_mm=lt, D_obj_mm=d), "static") for lt, d in STUDY]
-    for jobs in (1, 2):
-        t0 = time.perf_counter()
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            list(pool.map(evaluate, builts))
-        print(f"9-case static study with {jobs} Python thread(s) (cases in parallel): "
-              f"{(time.perf_counter() - t0) * 1e3:.1f} ms wall")
+            row.append(tmed)
+            print(f"{mode:>10} multistart, {label}, threads={threads}: {tmin * 1e3:8.1f} ms min, {tmed * 1e3:.1f} median")
+        print(f"{'':>10} speed-up with 2 threads (medians): {row[0] / row[1]:.2f}x")
+
+
+def study_wall(jobs, repeat):
+    """Wall times of the 9-case static study as `orthograsp study --models static --jobs N`
+    runs it (run_study: resolve, solve, checks, the CSV and case files; no figures)."""
+    walls = []
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            run_study(Path(d), models=["static"], jobs=jobs, progress=False, figures=False)
+            walls.append(time.perf_counter() - t0)
+    return walls
+
+
+def busy_processes(n):
+    procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+    time.sleep(0.5)
+    return procs
 
 
 def load_table(repeat):
-    print("\n== 4. quiet vs one competing busy process (started and stopped here)")
+    print(f"\n== 4. load: quiet, then with 1 and 2 competing busy processes (started and stopped here); "
+          f"{repeat} rounds, the three conditions interleaved in each")
+    solvers = [case("fast", L_T_mm=lt, D_obj_mm=d) for lt, d in STUDY]
 
-    def nine():
+    def nine():  # the median over the 9 cases of one fast solve each
         walls = []
-        for lt, d in STUDY:
-            solver, q0, starts = case("fast", L_T_mm=lt, D_obj_mm=d)
-            walls.append(timed(lambda: solver.solve_multistart(q0, starts), repeat)[0])
+        for solver, q0, starts in solvers:
+            walls.append(timed(lambda: solver.solve_multistart(q0, starts), 1)[0])
         return statistics.median(walls)
 
-    quiet = nine()
-    busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
-    try:
-        time.sleep(0.5)
-        loaded = nine()
-    finally:
-        busy.kill()
-        busy.wait()
-    print(f"fast, median of the 9 cases: {quiet * 1e3:.1f} ms 'quiet', {loaded * 1e3:.1f} ms with a busy process "
-          f"(ratio {loaded / quiet:.2f}); the machine's other users were there in both")
+    study_wall(2, 1)  # warm-up (first-call costs)
+    rows = {n: ([], [], []) for n in (0, 1, 2)}
+    for _ in range(repeat):
+        for n in (0, 1, 2):
+            procs = busy_processes(n)
+            try:
+                rows[n][0].append(nine())
+                rows[n][1].extend(study_wall(1, 1))
+                rows[n][2].extend(study_wall(2, 1))
+            finally:
+                for p in procs:
+                    p.kill()
+                    p.wait()
+    rows = {n: (statistics.median(c), one, two) for n, (c, one, two) in rows.items()}
+    print(f"{'busy':>4} | {'fast case (median)':>18} | {'study, 1 job':>20} | {'study, 2 jobs':>20} | speed-up")
+    for n, (per_case, one, two) in rows.items():
+        print(f"{n:>4} | {per_case * 1e3:>15.2f} ms | {min(one) * 1e3:6.1f}-{max(one) * 1e3:6.1f} ms "
+              f"med {statistics.median(one) * 1e3:5.1f} | {min(two) * 1e3:6.1f}-{max(two) * 1e3:6.1f} ms "
+              f"med {statistics.median(two) * 1e3:5.1f} | {statistics.median(one) / statistics.median(two):.2f}x")
+    q = rows[0]
+    for n in (1, 2):
+        r = rows[n]
+        print(f"{n} busy vs quiet (medians): fast case {r[0] / q[0]:.2f}x, study 1 job "
+              f"{statistics.median(r[1]) / statistics.median(q[1]):.2f}x, study 2 jobs "
+              f"{statistics.median(r[2]) / statistics.median(q[2]):.2f}x")
+    print("(the machine's other users were there in every row)")
 
 
 def study_time():
@@ -168,7 +202,13 @@ def agreement():
         if why is None:
             agree += 1
         elif e["stable_holding_minima"] > 1:
-            two_grasps.append(f"{kind} {d}: {why}")
+            dyn = sa.dynamic_grasp(d)
+            reached = ("the fast path's" if dyn["touching"] == f["touching"] else
+                       "the exhaustive path's" if dyn["touching"] == e["touching"] else "neither")
+            two_grasps.append(f"{kind} {d}: {why}. The dynamic model at the same K_c (the hand closing from "
+                              f"its open position) settles at {reached} grasp: {dyn['status']}, "
+                              f"{'+'.join(dyn['touching'])}, F_hold {dyn['F_hold_N']:.6g} N "
+                              f"(fast {f['F_hold_N']:.6g}, exhaustive {e['F_hold_N']:.6g} N)")
         else:
             other.append(f"{kind} {d}: {why}")
     n = len(designs)

@@ -11,7 +11,7 @@ import numpy as np
 
 from orthograsp import _core
 from orthograsp.concepts import build, exemplary
-from orthograsp.engine import static_options
+from orthograsp.engine import evaluate, static_options
 
 DESIGNS_FILE = Path(__file__).resolve().parents[1] / "data" / "static_random_designs.json"
 F_HOLD_RTOL = 1e-6
@@ -68,6 +68,16 @@ def compare(fast, exhaustive):
         if not rel <= F_HOLD_RTOL:
             return f"F_hold {fast['F_hold_N']:.9g} (fast) vs {ref:.9g} N (exhaustive): {rel:.2e} relative"
     return None
+
+
+def dynamic_grasp(design):
+    """Where the hand, closing from its open position, comes to rest: the dynamic model's
+    grasp at the static model's contact stiffness (the two models agree there to ~1e-7)."""
+    rc = build(exemplary(**design), "static").rc
+    stiffness = rc.roles.contact_stiffness
+    res = evaluate(exemplary(**{**design, stiffness: rc.parameters[stiffness]}), "dynamic")
+    return {"status": res.status, "touching": sorted(res.grasp["touching"]) if res.grasp else [],
+            "F_hold_N": float(res.metrics.F_hold_N) if res.metrics else 0.0}
 
 
 def is_finite(x):

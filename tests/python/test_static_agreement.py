@@ -9,7 +9,9 @@ every difference with its reason.
 One kind of design is not an agreement by construction: where the exhaustive path finds
 two distinct stable holding minima, its rule picks the one with the lower KKT residual,
 i.e. by round-off (both are converged to ~1e-12). There the test asserts that the fast
-selection is one of those stable holding minima. Nothing here asserts a time.
+selection is one of those stable holding minima, and, on the six such random designs, that
+it is the grasp the dynamic model settles at when the hand closes from its open position.
+The fast path's answer does not depend on its thread count. Nothing here asserts a time.
 """
 import numpy as np
 import pytest
@@ -44,6 +46,29 @@ def test_fast_selects_the_exhaustive_grasp(design):
     assert why is None, why
     if fast["status"] == "converged":
         assert fast["F_hold_N"] > 0.0
+
+
+# The random designs where the exhaustive path finds two stable grasps and picks the other
+# one (benchmarks/static.py lists them); inputs only: the test solves them.
+TWO_GRASP_DESIGNS = [d for d in sa.random_designs() if (d["L_T_mm"], d["D_obj_mm"]) in
+                     {(43.27, 70.25), (62.27, 71.03), (61.4, 71.11), (64.86, 73.77), (64.47, 72.21), (64.72, 57.22)}]
+assert len(TWO_GRASP_DESIGNS) == 6, "tests/data/static_random_designs.json changed"
+
+
+@pytest.mark.parametrize("design", [pytest.param(d, id="-".join(f"{v:g}" for v in d.values()))
+                                    for d in TWO_GRASP_DESIGNS])
+def test_of_two_stable_grasps_fast_takes_the_one_the_closing_hand_reaches(design):
+    """Where the exhaustive path finds two stable grasps, the fast path's is the one the
+    dynamic model settles at (same contact stiffness, closing from the open hand): same
+    touching set, F_hold within 1e-5 relative (the models' agreement is ~1e-7)."""
+    fast = sa.summary(sa.solve(design, "fast"))
+    exhaustive = sa.summary(sa.solve(design, "exhaustive", threads=2))
+    assert exhaustive["stable_holding_minima"] >= 2
+    assert fast["touching"] in [t for t, _ in exhaustive["stable_holding"]]
+    dynamic = sa.dynamic_grasp(design)
+    assert dynamic["status"] == "settled"
+    assert dynamic["touching"] == fast["touching"]
+    assert dynamic["F_hold_N"] == pytest.approx(fast["F_hold_N"], rel=1e-5)
 
 
 def _threads_run(design, threads, far_first=False):
