@@ -70,6 +70,11 @@ def main(argv=None):
     for series, times in totals.items():
         print(f"{series:>14}: total {sum(times):8.3f} s over {len(times)} cases "
               f"({1e3 * statistics.mean(times):.1f} ms/case)")
+    if "static" in totals:
+        for series, times in totals.items():
+            if series != "static":
+                print(f"static is {sum(times) / sum(totals['static']):.0f}x faster than {series} in this run "
+                      f"(the paper: about 10x)")
     return 0
 
 

@@ -27,7 +27,7 @@ from typing import Callable, Dict, List, Mapping, Optional, Protocol, Sequence, 
 import numpy as np
 from tqdm import tqdm
 
-from .concepts import Concept, ConceptError, build, load_concept
+from .concepts import Concept, ConceptError, build, limits, load_concept
 from .engine import CaseResult, compare_with_static, evaluate
 from .interfaces import interface_column_names
 from .run_store import RunStore
@@ -117,6 +117,11 @@ def study_plan(concept: Concept, models: Optional[Sequence[str]] = None,
             if m not in known:
                 raise ValueError(f"unknown model or series '{m}' (known: {', '.join(sorted(known))})")
         series = [s for s in series if s.name in models or s.model in models]
+    count = len(series) * math.prod(len(grid[n]) for n in names)  # before building any case
+    if count > limits.MAX_CASES:
+        raise ConceptError(src, "study", f"{len(series)} series x the grid's "
+                           f"{' x '.join(str(len(grid[n])) for n in names)} values = {count} cases, more than "
+                           f"the limit of {limits.MAX_CASES}")
     cases = []
     for s in series:
         combos: List[Tuple[Tuple[str, float], ...]] = [()]

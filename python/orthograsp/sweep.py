@@ -39,7 +39,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .concepts import Concept, ConceptError, load_concept
+from .concepts import Concept, ConceptError, limits, load_concept
 from .run_store import RunStore, RunStoreError
 
 __all__ = ["SweepPlan", "grid_plan", "sample_plan", "parse_grid", "parse_range", "evaluate_case", "sweep",
@@ -47,7 +47,7 @@ __all__ = ["SweepPlan", "grid_plan", "sample_plan", "parse_grid", "parse_range",
 
 STATE_COLUMNS = ["model", "status", "success", "reason"]
 TEXT_COLUMNS = {"model", "status", "success", "reason", "touching", "flags"}  # the others are numbers
-MAX_CASES = 1_000_000
+MAX_CASES = limits.MAX_CASES
 
 
 # ---- plans ------------------------------------------------------------------------------------

@@ -32,6 +32,18 @@ def test_plan_is_the_papers_3x3_for_three_series():
         study_plan(exemplary(), ["quasi"])
 
 
+def test_a_study_grid_beyond_the_case_limit_is_refused_before_any_case_is_built(monkeypatch):
+    import orthograsp.study as study
+    from orthograsp.concepts import ConceptError, limits
+    built = []
+    monkeypatch.setattr(study, "Case", lambda *a: built.append(a))
+    values = [float(v) for v in range(1000)]  # 1000 x 1000 x 3 series = 3e6 cases
+    with pytest.raises(ConceptError, match=r"3 series x the grid's 1000 x 1000 values = 3000000 cases, "
+                                           rf"more than the limit of {limits.MAX_CASES}"):
+        study_plan(exemplary(), grid={"L_T_mm": values, "D_obj_mm": values})
+    assert built == []  # refused from the counts
+
+
 def test_columns_follow_the_grid_the_series_and_the_roles():
     assert study_columns(exemplary(), study_plan(exemplary())) == COLUMNS
     assert case_slug("static", (("L_T_mm", 40.0), ("D_obj_mm", 67.5))) == "static_L_T_mm40_D_obj_mm67.5"

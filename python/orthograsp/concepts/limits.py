@@ -22,7 +22,7 @@ from typing import Any, Callable
 
 __all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_TABLE_ENTRIES", "MAX_LIST_ITEMS", "MAX_STRING_LENGTH",
            "MAX_MAGNITUDE", "MAX_EXPRESSION_LENGTH", "MAX_EXPRESSION_OPERATIONS", "MAX_GRID_POINTS",
-           "MAX_STARTS", "MAX_RETRIES", "read_limited", "parse_toml", "check_structure", "magnitude_problem"]
+           "MAX_STARTS", "MAX_RETRIES", "MAX_CASES", "read_limited", "parse_toml", "check_structure", "magnitude_problem"]
 
 MAX_FILE_BYTES = 1 << 20          # 1 MiB; the shipped exemplary is ~20 kB
 MAX_NESTING = 16                  # tables/lists inside each other; the exemplary needs 5
@@ -35,6 +35,7 @@ MAX_EXPRESSION_OPERATIONS = 1000  # operations (tree nodes) of one expression; e
 MAX_GRID_POINTS = 10_000          # multistart grid points examined (x values * y values)
 MAX_STARTS = 1000                 # multistart starts kept after the keep rules
 MAX_RETRIES = 100                 # dynamic.max_retries
+MAX_CASES = 1_000_000             # cases of one study ([study] grid x series) or sweep plan
 
 Raise = Callable[[str, str], Exception]  # (field path, reason) -> the error to raise
 
