@@ -1,5 +1,7 @@
 #include "orthograsp/model.hpp"
 
+#include "orthograsp/detail/coincidence.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -283,7 +285,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
         // Points on one body keep their distance, so check those here; points on different
         // bodies are checked where the kernel evaluates the cable.
         for (size_t k = 0; k + 1 < f.path.size(); ++k)
-          if (r.path_bodies[k] == r.path_bodies[k + 1] && (r.path_points[k] - r.path_points[k + 1]).norm() <= 1e-12)
+          if (r.path_bodies[k] == r.path_bodies[k + 1] && (r.path_points[k] - r.path_points[k + 1]).norm() <= kCoincidentDistance)
             fail(cable, "path points " + std::to_string(k) + " ('" + f.path[k].body + "/" + f.path[k].point +
                             "') and " + std::to_string(k + 1) + " ('" + f.path[k + 1].body + "/" +
                             f.path[k + 1].point + "') coincide: the cable direction is undefined there");

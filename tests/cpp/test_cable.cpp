@@ -66,13 +66,13 @@ Eigen::VectorXd lever_pose(double theta) {
   return Eigen::Vector3d(0.5 * kLength * std::cos(theta), 0.5 * kLength * std::sin(theta), theta);
 }
 
-// The ModelError from `build` names every fragment.
-template <class Fn>
+// The exception (ModelError: the spec; EvaluationError: a state) from `build` names every fragment.
+template <class Error = ModelError, class Fn>
 void check_model_error(const Fn& build, const std::vector<std::string>& fragments, const std::string& what) {
   std::string message;
   try {
     build();
-  } catch (const ModelError& e) {
+  } catch (const Error& e) {
     message = e.what();
   }
   bool ok = !message.empty();
@@ -160,8 +160,8 @@ TEST_CASE(cable_validation_names_the_cable) {
   s.points.push_back(pt("ground", "T", kLength, 0.0));  // where the tip is at theta = 0
   s.forces[1].path = {{"lever", "tip"}, {"ground", "T"}, {"ground", "A"}};
   const Model meets(s);
-  check_model_error([&] { potential_gradient(meets, 0.0, lever_pose(0.0)); }, {"cable 'tendon'", "coincide"},
-                    "segment of zero length at this state");
+  check_model_error<EvaluationError>([&] { potential_gradient(meets, 0.0, lever_pose(0.0)); },
+                                     {"cable 'tendon'", "coincide"}, "segment of zero length at this state");
   CHECK(std::isfinite(potential_energy(meets, 0.0, lever_pose(0.1))));
 }
 

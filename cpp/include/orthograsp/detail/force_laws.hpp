@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "orthograsp/detail/coincidence.hpp"
 #include "orthograsp/detail/contact_geometry.hpp"
 #include "orthograsp/detail/joint_residuals.hpp"
 #include "orthograsp/model.hpp"
@@ -65,10 +66,6 @@ void joint_stop_dissipative(const Joint& j, const S* x, const S* xd, S* Q) {
 }
 
 inline bool hold_active(const ForceSpec& f, double t) { return t < f.release_time; }
-
-// Two points closer than 1e-12 m count as coincident: a force along the line between them
-// has no direction there.
-constexpr double kCoincidentSquared = 1e-24;  // m^2
 
 // |d| of a two-point element whose force acts along d; raises rather than return a NaN
 // gradient when the points coincide (a state property: the spec cannot rule it out).
@@ -169,17 +166,15 @@ void force_dissipative(const Force& f, const Joint* joint, double t, const S* x,
 }
 
 // ---- cable: segment k from path point k (slot 0) to path point k + 1 (slot 1) ----------
-// Below this length (m) a segment has no usable direction (its Hessian goes like T / length).
-constexpr double kCableMinSegment = 1e-12;
-
+// A segment shorter than kCoincidentDistance has no usable direction (its Hessian goes like T / length).
 template <class S>
 S cable_segment_length(const Force& f, int k, const S* x) {
   const Pose<S> A(x), B(x + 3);
   const Vec<S> d = B.point(f.path_points[k + 1]) - A.point(f.path_points[k]);
-  if (!(value(dot(d, d)) > kCableMinSegment * kCableMinSegment)) {
+  if (!(value(dot(d, d)) > kCoincidentSquared)) {
     const PointRef& a = f.spec.path[k];
     const PointRef& b = f.spec.path[k + 1];
-    throw ModelError("cable '" + f.name + "': path points " + std::to_string(k) + " ('" + a.body + "/" + a.point +
+    throw EvaluationError("cable '" + f.name + "': path points " + std::to_string(k) + " ('" + a.body + "/" + a.point +
                      "') and " + std::to_string(k + 1) + " ('" + b.body + "/" + b.point +
                      "') coincide at this state: the cable direction is undefined there");
   }
