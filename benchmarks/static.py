@@ -12,10 +12,13 @@ Sections, in one run:
   4. load: quiet, then with 1 and 2 competing busy processes that this script starts and
      stops: the fast case's median, and the 9-case static study as `orthograsp study
      --models static --jobs 1|2` runs it (no figures), with the 2-job speed-up;
-  5. the 9-case static study (solve.solve_static, the study's call) total solve time;
+  5. the 9-case static study (engine.evaluate, the study's call): total solve time;
   6. agreement (skipped with --quick): fast vs exhaustive on the 27 study cases and the
      220 random designs of tests/data/static_random_designs.json; every difference is
-     printed with its reason.
+     printed with its reason, and where the exhaustive path found two stable grasps, the
+     one the dynamic model settles at;
+  7. a 200-case static sweep (skipped with --quick): 1 and 2 threads, and a Dask
+     LocalCluster of 2 worker processes.
 `--one` solves one case once (for `valgrind --tool=callgrind`: instruction counts do not
 depend on the machine's load, wall times do). Run with ORTHOGRASP_CORE_PATH / PYTHONPATH
 as in the README; the times are those of whatever else runs on the machine.
@@ -220,6 +223,32 @@ def agreement():
           f"max {max(fast_t) * 1e3:.0f} ms (designs that hold nothing run every start)")
 
 
+def sweep_table():
+    print("\n== 7. a sweep of 200 static cases (grid L_T_mm 35-65 x D_obj_mm 55-80, 20 x 10): "
+          "1 and 2 threads, and a Dask LocalCluster of 2 single-threaded worker processes")
+    from distributed import LocalCluster
+
+    from orthograsp.sweep import sweep
+    grid = {"L_T_mm": (35.0, 65.0, 20), "D_obj_mm": (55.0, 80.0, 10)}
+    walls = {}
+    for label, kw in (("1 thread", {"jobs": 1}), ("2 threads", {"jobs": 2})):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            sweep("exemplary", "static", grid=grid, out=Path(d), progress=False, **kw)
+            walls[label] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        start = time.perf_counter() - t0
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            sweep("exemplary", "static", grid=grid, out=Path(d), progress=False, scheduler=cluster.scheduler_address)
+            walls["Dask, 2 processes"] = time.perf_counter() - t0
+    for label, wall in walls.items():
+        print(f"{label:>18}: {wall:6.2f} s ({wall / 200 * 1e3:.1f} ms per case), "
+              f"speed-up {walls['1 thread'] / wall:.2f}x")
+    print(f"(the cluster's start-up, {start:.1f} s, is not in its time)")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=int(os.environ.get("REPEATS", "5")))
@@ -239,6 +268,7 @@ def main(argv=None):
     study_time()
     if not args.quick:
         agreement()
+        sweep_table()
 
 
 if __name__ == "__main__":

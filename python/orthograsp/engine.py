@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _core
 from .concepts import Built, Concept
+from .concepts.validation import validate_resolved
 from .interfaces import case_interfaces, interface_columns, interfaces_json
 from .metrics import EquilibriumChecks, GraspMetrics, equilibrium_checks, grasp_metrics
 
@@ -261,7 +262,8 @@ def evaluate(concept: Union[Concept, Built], model: str = "static", *, warm: Opt
         if built.kind != model:
             raise ValueError(f"model: the Built is for the {built.kind} model, not {model}")
     else:
-        built = Built(concept.resolve(model))
+        rc = concept.resolve(model)
+        built = Built(rc, validate_resolved(rc))  # this kind's checks, and its model built once
     if model == "static":
         return _solve_static(built, warm, static_options)
     if warm is not None or static_options:

@@ -181,7 +181,7 @@ def evaluate_case(concept: Concept, model: str, values: Mapping[str, float],
     row = {n: _cell(v) for n, v in values.items()}
     row["model"] = model
     try:
-        res = evaluate(concept.with_overrides(dict(values)), model)
+        res = evaluate(concept.with_overrides(dict(values), validate=False), model)  # evaluate validates its kind
     except ConceptError as exc:
         return row | {"status": "invalid", "success": "false", "reason": " ".join(str(exc).split())}
     full = res.row()

@@ -9,7 +9,7 @@ The builder is generic: it knows nothing about hands. Per model kind:
 from __future__ import annotations
 
 import math
-from typing import Dict, Tuple
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
@@ -187,9 +187,9 @@ def check_configuration(rc: Resolved, model: "_core.Model", q: np.ndarray, path:
 class Built:
     """A concept resolved and built for one model kind: resolved data, model and start."""
 
-    def __init__(self, rc: Resolved):
+    def __init__(self, rc: Resolved, model: "Optional[_core.Model]" = None):
         self.rc = rc
-        self.model = build_model(rc)
+        self.model = model if model is not None else build_model(rc)  # model: rc's, built already
         self.q0 = start_state(rc, self.model)
 
     @property

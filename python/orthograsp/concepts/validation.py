@@ -26,12 +26,14 @@ __all__ = ["validate_resolved", "COORDINATES"]
 COORDINATES = ("x", "y", "phi")  # a body's planar coordinates, as in "object.phi"
 
 
-def validate_resolved(rc: Resolved) -> None:
-    """Raise ConceptError (file, field path, reason) if rc cannot be built or solved."""
+def validate_resolved(rc: Resolved):
+    """Raise ConceptError (file, field path, reason) if rc cannot be built or solved;
+    returns the kernel model built on the way (so that a caller builds it once)."""
     _check_fixed(rc)
     _check_roles(rc)
     model = _kernel_model(rc)
     _check_degrees_of_freedom(rc, model)
+    return model
 
 
 def _error(rc: Resolved, path: str, reason: str) -> ConceptError:
