@@ -8,6 +8,7 @@
 
 #include "orthograsp/kernel.hpp"
 #include "orthograsp/model.hpp"
+#include "message_text.hpp"
 
 namespace orthograsp {
 
@@ -19,13 +20,6 @@ std::string join(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
-}
-
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -45,9 +39,9 @@ GraspIndices resolve_grasp_rule(const Model& model) {
   const GraspRule& rule = model.grasp();
   GraspIndices out;
   if (!(std::isfinite(rule.contact_force_threshold) && rule.contact_force_threshold >= 0.0))
-    fail("contact_force_threshold must be finite and >= 0 (got " + format(rule.contact_force_threshold) + ")");
+    fail("contact_force_threshold must be finite and >= 0 (got " + significant(rule.contact_force_threshold) + ")");
   if (!(std::isfinite(rule.net_force_ratio) && rule.net_force_ratio >= 0.0))
-    fail("net_force_ratio must be finite and >= 0 (got " + format(rule.net_force_ratio) + ")");
+    fail("net_force_ratio must be finite and >= 0 (got " + significant(rule.net_force_ratio) + ")");
   if (rule.object_body.empty()) {
     if (!rule.required_groups.empty()) fail("groups are given but no object body");
     return out;
@@ -121,7 +115,7 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
     if (!any) e.missing_groups.push_back(rule.required_groups[g].name);
   }
   const double net = e.net_force.norm();
-  const std::string threshold = format(rule.contact_force_threshold) + " N";
+  const std::string threshold = significant(rule.contact_force_threshold) + " N";
   if (e.touching.empty()) {
     e.verdict = GraspVerdict::NothingTouches;
     e.explanation = "no contact on '" + rule.object_body + "' is above " + threshold;
@@ -131,14 +125,14 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
                     join(e.touching) + ")";
   } else if (!(net <= rule.net_force_ratio * e.hold_force)) {
     e.verdict = GraspVerdict::Unbalanced;
-    e.explanation = "net contact force on '" + rule.object_body + "' is " + format(net) + " N, more than " +
-                    format(rule.net_force_ratio) + " x F_hold = " + format(rule.net_force_ratio * e.hold_force) +
+    e.explanation = "net contact force on '" + rule.object_body + "' is " + significant(net) + " N, more than " +
+                    significant(rule.net_force_ratio) + " x F_hold = " + significant(rule.net_force_ratio * e.hold_force) +
                     " N";
   } else {
     e.verdict = GraspVerdict::Holds;
     e.holds = true;
     e.explanation = "holds: " + join(e.touching) + " touch '" + rule.object_body + "', F_hold " +
-                    format(e.hold_force) + " N, net force " + format(net) + " N";
+                    significant(e.hold_force) + " N, net force " + significant(net) + " N";
   }
   return e;
 }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "orthograsp/static_problem.hpp"
+#include "message_text.hpp"
 
 namespace orthograsp {
 
@@ -22,13 +23,6 @@ bool any_contact_indented(const Model& m, const VectorXd& q) {
   for (const ContactReport& r : contact_reports(m, kStaticTime, q, v, VectorXd()))
     if (r.indentation > 0.0) return true;
   return false;
-}
-
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
 }
 
 }  // namespace
@@ -114,10 +108,10 @@ Result finish_static_result(const Model& model, const StageState& s, const Stati
                         check.inequality_violation <= options.constraint_tolerance;
   const std::string backend = (options.backend == StaticBackend::Ipopt ? "Ipopt " : "SLSQP ") + s.last.message +
                               " (code " + std::to_string(s.last.code) + ")";
-  const std::string measured = "|Phi|inf " + format(check.constraint_residual) + " m, inequality violation " +
-                               format(check.inequality_violation) + ", KKT residual " + format(check.kkt_residual) +
+  const std::string measured = "|Phi|inf " + significant(check.constraint_residual) + " m, inequality violation " +
+                               significant(check.inequality_violation) + ", KKT residual " + significant(check.kkt_residual) +
                                (check.multiplier_sign_violation > 0 ? ", wrong-sign multiplier " +
-                                                                          format(check.multiplier_sign_violation)
+                                                                          significant(check.multiplier_sign_violation)
                                                                     : std::string());
   if (check.ok(options)) {
     r.status = "converged";

@@ -6,7 +6,6 @@ The backend is the caller's (matplotlib's default, or MPLBACKEND); the CLI picks
 """
 from __future__ import annotations
 
-import math
 from typing import Dict, Optional, Sequence
 
 import numpy as np
@@ -15,6 +14,7 @@ import matplotlib.pyplot as plt
 from matplotlib.patches import Circle, Polygon
 
 from . import _core
+from .planar import rotation
 
 __all__ = ["draw_configuration", "save_configuration", "ROLE_COLOURS", "body_colour"]
 
@@ -30,17 +30,12 @@ def body_colour(body) -> str:
     return ROLE_COLOURS["ground"] if body.name == "ground" else ROLE_COLOURS[""]
 
 
-def _rot(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s], [s, c]])
-
-
 def _body_frame(rc, model, q, body):
     if body == "ground":
         return np.zeros(2), 0.0
     i = model.coordinate_index(body)
     a = float(q[i + 2])
-    return np.asarray(q[i:i + 2]) - _rot(a) @ np.asarray(rc.bodies[body].com), a
+    return np.asarray(q[i:i + 2]) - rotation(a) @ np.asarray(rc.bodies[body].com), a
 
 
 def _extent(rc, model, q, obj: str) -> np.ndarray:
@@ -49,14 +44,14 @@ def _extent(rc, model, q, obj: str) -> np.ndarray:
     for name, body in rc.bodies.items():
         o, a = _body_frame(rc, model, q, name)
         for p in list(body.outline) + list(body.points.values()):
-            pts.append(o + _rot(a) @ np.asarray(p))
+            pts.append(o + rotation(a) @ np.asarray(p))
     for sh in rc.shapes.values():
         o, a = _body_frame(rc, model, q, sh.body)
-        c = o + _rot(a) @ np.asarray(sh.a)
+        c = o + rotation(a) @ np.asarray(sh.a)
         if sh.type == "circle":
             pts += [c - sh.radius, c + sh.radius]
         else:
-            pts += [c, o + _rot(a) @ np.asarray(sh.b)]
+            pts += [c, o + rotation(a) @ np.asarray(sh.b)]
     pts = 1e3 * np.array(pts)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.05 * float(max(hi - lo)) + 1.0
@@ -75,7 +70,7 @@ def draw_configuration(ax, built, q, contacts: Optional[Sequence[Dict]] = None, 
         if not body.outline or name == obj:
             continue
         o, a = _body_frame(rc, model, q, name)
-        pts = np.array([o + _rot(a) @ np.asarray(p) for p in body.outline]) * k
+        pts = np.array([o + rotation(a) @ np.asarray(p) for p in body.outline]) * k
         col = body_colour(body)
         if len(pts) >= 3:
             ax.add_patch(Polygon(pts, closed=True, facecolor=col, edgecolor="k", lw=0.6, alpha=0.85, zorder=2))
@@ -87,10 +82,10 @@ def draw_configuration(ax, built, q, contacts: Optional[Sequence[Dict]] = None, 
     for sh in rc.shapes.values():
         o, a = _body_frame(rc, model, q, sh.body)
         if sh.type == "segment":
-            pa, pb = (o + _rot(a) @ np.asarray(sh.a)) * k, (o + _rot(a) @ np.asarray(sh.b)) * k
+            pa, pb = (o + rotation(a) @ np.asarray(sh.a)) * k, (o + rotation(a) @ np.asarray(sh.b)) * k
             ax.plot([pa[0], pb[0]], [pa[1], pb[1]], "-", color="#8c564b", lw=1.2, zorder=3)
         else:
-            c = (o + _rot(a) @ np.asarray(sh.a)) * k
+            c = (o + rotation(a) @ np.asarray(sh.a)) * k
             col = body_colour(rc.bodies[sh.body]) if sh.body != obj or rc.bodies[obj].colour else ROLE_COLOURS["object"]
             ax.add_patch(Circle(c, sh.radius * k, facecolor=col, edgecolor="#08519c", alpha=0.5, zorder=1))
     for c in contacts or []:

@@ -29,6 +29,7 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple
 import numpy as np
 
 from . import _core
+from .planar import rotation
 
 __all__ = ["Interface", "InterfaceForce", "read_interfaces", "interface_forces", "interface_columns",
            "interface_column_names", "result_multipliers", "static_multipliers", "body_force_balance",
@@ -104,11 +105,6 @@ def read_interfaces(reader, table: Any, bodies: Mapping[str, Any], joints: Mappi
     return out
 
 
-def _rot(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s], [s, c]])
-
-
 def _angle(model, q, body: str) -> float:
     return 0.0 if body == "ground" else float(q[model.coordinate_index(body) + 2])
 
@@ -145,7 +141,7 @@ def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.
             if skip_ramping:
                 continue
             raise
-        rot = _rot(_angle(model, q, it.skin_body))
+        rot = rotation(_angle(model, q, it.skin_body))
         axis = rot @ np.asarray(it.axis)
         inward = -(rot @ np.asarray(it.outward))
         out[it.name] = InterfaceForce(it.name, f, np.asarray(_core.point_position(model, q, it.skin_point)),

@@ -19,7 +19,8 @@ from matplotlib.patches import Circle, Polygon
 
 from . import _core
 from .figures import ROLE_COLOURS, body_colour
-from .figures import _body_frame as _frame, _rot  # one body-frame rule for every drawing
+from .figures import _body_frame as _frame  # one body-frame rule for every drawing
+from .planar import rotation
 
 __all__ = ["configuration_extent", "draw_state", "hand_outlines", "save_state", "series_sheets", "SHEET_SHAPE"]
 
@@ -42,7 +43,7 @@ def _body_role(rc, name: str) -> str:
 
 def _outline_world(rc, model, q, name) -> np.ndarray:
     o, a = _frame(rc, model, q, name)
-    return np.array([o + _rot(a) @ np.asarray(p) for p in rc.bodies[name].outline]).reshape(-1, 2) * 1e3
+    return np.array([o + rotation(a) @ np.asarray(p) for p in rc.bodies[name].outline]).reshape(-1, 2) * 1e3
 
 
 def hand_outlines(built, q) -> Dict[str, np.ndarray]:
@@ -67,11 +68,11 @@ def configuration_extent(built, q, margin_mm: float = 8.0, interfaces: Optional[
     for sh in rc.shapes.values():
         o, a = _frame(rc, model, q, sh.body)
         if sh.type == "circle":
-            c = (o + _rot(a) @ np.asarray(sh.a)) * 1e3
+            c = (o + rotation(a) @ np.asarray(sh.a)) * 1e3
             r = sh.radius * 1e3
             pts += [c + [r, r], c - [r, r]]
         else:
-            pts += [(o + _rot(a) @ np.asarray(sh.a)) * 1e3, (o + _rot(a) @ np.asarray(sh.b)) * 1e3]
+            pts += [(o + rotation(a) @ np.asarray(sh.a)) * 1e3, (o + rotation(a) @ np.asarray(sh.b)) * 1e3]
     p = np.array(pts)
     return (p[:, 0].min() - margin_mm, p[:, 0].max() + margin_mm, p[:, 1].min() - margin_mm,
             p[:, 1].max() + margin_mm)
@@ -105,10 +106,10 @@ def draw_state(ax, built, q, t: float = 1e9, v=None, onset=None, force_scale_mm_
     for sh in rc.shapes.values():
         o, a = _frame(rc, model, q, sh.body)
         if sh.type == "segment":
-            pa, pb = (o + _rot(a) @ np.asarray(sh.a)) * 1e3, (o + _rot(a) @ np.asarray(sh.b)) * 1e3
+            pa, pb = (o + rotation(a) @ np.asarray(sh.a)) * 1e3, (o + rotation(a) @ np.asarray(sh.b)) * 1e3
             ax.plot([pa[0], pb[0]], [pa[1], pb[1]], "-", color="#8c564b", lw=1.2, zorder=3)
         elif sh.body == obj and draw_object:
-            c = (o + _rot(a) @ np.asarray(sh.a)) * 1e3
+            c = (o + rotation(a) @ np.asarray(sh.a)) * 1e3
             ax.add_patch(Circle(c, sh.radius * 1e3, facecolor=ROLE_COLOURS["object"], edgecolor="#08519c", alpha=0.5,
                                 zorder=1))
     if v is None:

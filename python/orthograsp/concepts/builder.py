@@ -16,6 +16,7 @@ import numpy as np
 from .. import _core
 from .cables import add_cables
 from .schema import ConceptError, Resolved
+from ..planar import rotation
 
 __all__ = ["GeometryError", "build_spec", "build_model", "start_state", "initial_guess", "Built", "build"]
 
@@ -25,11 +26,6 @@ SPRING_PREFIX = "spring_"  # a concept spring's kernel element is named spring_<
 
 class GeometryError(ConceptError):
     """The concept's geometry cannot be assembled (loops do not close, wrong branch, limits)."""
-
-
-def _rot(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s], [s, c]])
 
 
 def build_spec(rc: Resolved) -> "_core.ModelSpec":
@@ -124,22 +120,22 @@ def initial_guess(rc: Resolved, model: "_core.Model") -> np.ndarray:
                 coord = 0.5 * (lo + hi) if math.isfinite(lo) and math.isfinite(hi) else 0.0
             if ba in pose:
                 oa, aa = pose[ba]
-                pa = oa + _rot(aa) @ local(j.a)
+                pa = oa + rotation(aa) @ local(j.a)
                 if j.type == "revolute":
                     ab, pb = aa + coord, pa
                 else:
                     ab = aa + j.angle
-                    pb = pa + coord * (_rot(aa) @ np.array(j.axis))
-                pose[bb] = (pb - _rot(ab) @ local(j.b), ab)
+                    pb = pa + coord * (rotation(aa) @ np.array(j.axis))
+                pose[bb] = (pb - rotation(ab) @ local(j.b), ab)
             else:
                 ob, ab = pose[bb]
-                pb = ob + _rot(ab) @ local(j.b)
+                pb = ob + rotation(ab) @ local(j.b)
                 if j.type == "revolute":
                     aa, pa = ab - coord, pb
                 else:
                     aa = ab - j.angle
-                    pa = pb - coord * (_rot(aa) @ np.array(j.axis))
-                pose[ba] = (pa - _rot(aa) @ local(j.a), aa)
+                    pa = pb - coord * (rotation(aa) @ np.array(j.axis))
+                pose[ba] = (pa - rotation(aa) @ local(j.a), aa)
             progress = True
     q = np.zeros(model.num_coordinates)
     for name in model.body_names[1:]:
@@ -147,7 +143,7 @@ def initial_guess(rc: Resolved, model: "_core.Model") -> np.ndarray:
             raise GeometryError(rc.source, "joints", f"body '{name}' is not connected to ground by any joint")
         o, a = pose[name]
         i = model.coordinate_index(name)
-        q[i:i + 2] = o + _rot(a) @ np.array(rc.bodies[name].com)
+        q[i:i + 2] = o + rotation(a) @ np.array(rc.bodies[name].com)
         q[i + 2] = a
     return q
 
