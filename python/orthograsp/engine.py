@@ -30,7 +30,7 @@ from .concepts.validation import validate_resolved
 from .interfaces import case_interfaces, interface_columns, interfaces_json
 from .metrics import EquilibriumChecks, GraspMetrics, equilibrium_checks, grasp_metrics
 
-__all__ = ["evaluate", "CaseResult", "Flag", "FlagKind", "compare_with_static", "static_reference",
+__all__ = ["evaluate", "CaseResult", "Flag", "FlagKind", "compare_with_static", "static_reference", "grasp_at",
            "INDENTATION_WARNING_FRACTION", "STATIC_TIME"]
 
 # Contact indentation beyond this fraction of the object's radius is physically implausible
@@ -195,6 +195,12 @@ def _json_value(x):
 
 
 # ---- kernel results -> plain data ---------------------------------------------------------------
+def grasp_at(model: "_core.Model", q, t: float = STATIC_TIME) -> Dict[str, Any]:
+    """The kernel's grasp rule at state q (time t) as plain data: verdict, holds,
+    hold_force_N, net_force_N, touching, missing_groups, explanation."""
+    return _grasp_dict(_core.evaluate_grasp(model, t, q))
+
+
 def _grasp_dict(g) -> Dict[str, Any]:
     if hasattr(g, "to_dict"):
         return dict(g.to_dict())

@@ -123,7 +123,7 @@ class _Evaluator:
 
     def _evaluate(self, values: Dict[str, float]) -> Point:
         from .concepts import ConceptError, build
-        from .engine import _grasp_dict
+        from .engine import grasp_at
         from .sensitivities import compute_sensitivities
         from .engine import static_options
 
@@ -141,7 +141,7 @@ class _Evaluator:
         self.previous_q = q
         fixed = static_options(built).fixed_coordinates
         sens = compute_sensitivities(concept, q, [v.name for v in self.variables], fixed_coordinates=fixed)
-        touching = _grasp_dict(_core.evaluate_grasp(built.model, STATIC_TIME, q))["touching"]
+        touching = grasp_at(built.model, q, STATIC_TIME)["touching"]
         p = Point(values, True, "", q=q, solve=how, sensitivities=sens, touching="+".join(touching),
                   solve_time_s=wall)
         p.metrics = dict(sens.metric_values)
@@ -350,7 +350,7 @@ def optimize(concept, objective: str, sense: str, variables: Sequence[Variable],
 
 def _optimum_record(concept, ev, win, objective, sense, variables, constraints, finals, wall, algorithm):
     from .concepts import build
-    from .engine import _grasp_dict, evaluate, static_options
+    from .engine import evaluate, grasp_at, static_options
     from .metrics import grasp_metrics
     from .sensitivities import compute_sensitivities
 
@@ -363,7 +363,7 @@ def _optimum_record(concept, ev, win, objective, sense, variables, constraints, 
     q = best_point.q
     built = build(c_opt, "static")
     sens_all = compute_sensitivities(c_opt, q, fixed_coordinates=static_options(built).fixed_coordinates)
-    grasp = _grasp_dict(_core.evaluate_grasp(built.model, STATIC_TIME, q))
+    grasp = grasp_at(built.model, q, STATIC_TIME)
     gm = grasp_metrics(built.rc, built.model, q, grasp, STATIC_TIME)
     # the study's metric columns (CaseResult.row()) at the optimum's equilibrium, then the rest
     metrics = {k: v for k, v in best_point.metrics.items() if not k.startswith(("F_N_", "angle_"))}

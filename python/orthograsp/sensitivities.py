@@ -118,10 +118,10 @@ def metric_names(rc) -> List[str]:
 def metric_vector(rc, model, q: np.ndarray) -> np.ndarray:
     """The values of metric_names(rc) at q (the engine's metrics.grasp_metrics, with the
     kernel's grasp evaluation at the same state)."""
-    from .engine import _grasp_dict
+    from .engine import grasp_at
     from .metrics import grasp_metrics
 
-    g = grasp_metrics(rc, model, q, _grasp_dict(_core.evaluate_grasp(model, _T_STATIC, q)), _T_STATIC)
+    g = grasp_metrics(rc, model, q, grasp_at(model, q, _T_STATIC), _T_STATIC)
     forces = {c["element"]: c["normal_force_N"] for c in g.contacts}
     ro = rc.roles
     out = [g.F_hold_N] + [g.F_hold_groups_N[k] for k in rc.grasp.groups]
