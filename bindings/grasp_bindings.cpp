@@ -87,13 +87,16 @@ void bind_grasp(py::module_& m) {
 
   CheckedScope(m).def(
       "evaluate_grasp",
-      [](const Model& md, Time t, const Eigen::VectorXd& q, const std::optional<Eigen::VectorXd>& v) {
+      [](const Model& md, Time t, const Eigen::VectorXd& q, const std::optional<Eigen::VectorXd>& v,
+         const std::optional<Eigen::VectorXd>& onset) {
         require_coordinates(md, q, "q");
         if (v) require_coordinates(md, *v, "v");
-        return v ? evaluate_grasp(md, t, q, *v) : evaluate_grasp(md, t, q);
+        const Eigen::VectorXd vv = v ? *v : Eigen::VectorXd::Zero(q.size());
+        return evaluate_grasp(md, t, q, vv, onset_or_empty(md, onset));
       },
-      py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v") = py::none(),
-      "The model's grasp rule at (t, q), at velocity v (default zero): verdict, F_hold, net force, touching contacts.");
+      py::arg("model"), py::arg("t"), py::arg("q"), py::arg("v") = py::none(), py::arg("onset") = py::none(),
+      "The model's grasp rule at (t, q), at velocity v (default zero) and with the contacts' onset velocities "
+      "(one per contact pair; default none: the laws' floor): verdict, F_hold, net force, touching contacts.");
 }
 
 }  // namespace orthograsp_bindings

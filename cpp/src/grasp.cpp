@@ -79,6 +79,14 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
 }
 
 GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  return evaluate_grasp(model, t, q, v, VectorXd());
+}
+
+GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& onset) {
+  if (onset.size() != 0 && onset.size() != static_cast<Eigen::Index>(model.contacts().size()))
+    throw std::invalid_argument("evaluate_grasp: onset must have one value per contact pair (" +
+                                std::to_string(model.contacts().size()) + ") or none");
   if (v.size() != q.size() || !v.allFinite())
     throw std::invalid_argument("evaluate_grasp: v must be finite and have the size of q (" +
                                 std::to_string(q.size()) + ")");
@@ -94,7 +102,7 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
     e.explanation = "the model declares no object body: no grasp is evaluated";
     return e;
   }
-  const std::vector<ContactReport> reports = contact_reports(model, t, q, v, VectorXd());
+  const std::vector<ContactReport> reports = contact_reports(model, t, q, v, onset);
   std::vector<bool> touching(model.contacts().size(), false);
   for (const ContactReport& r : reports) {
     const ContactPair& pair = model.contacts()[r.pair];

@@ -186,7 +186,8 @@ class GraspEvaluation:
     explanation: str
     def to_dict(self) -> Dict[str, Any]: ...
 
-def evaluate_grasp(model: Model, t: float, q: Array) -> GraspEvaluation: ...
+def evaluate_grasp(model: Model, t: float, q: Array, v: Optional[Array] = None,
+                   onset: Optional[Array] = None) -> GraspEvaluation: ...  # onset: one per contact pair (mid-impact)
 
 class Minimum:
     q: Array

@@ -103,16 +103,11 @@ def run_with_history(built) -> Run:
     run = Run(built, res, t, q, v, np.asarray(h.kinetic_energy, dtype=float), np.zeros(t.size), np.zeros(t.size),
               max(releases) if releases else math.nan,
               float(res.time) if res.status == "settled" else math.nan, onsets)
-    obj = rc.roles.object
     stroke_joint = rc.roles.stroke_joint
     nc = len(model.contact_names)
     for i in range(t.size):
-        # the contacts' own reports with each one's onset velocity (the hysteresis laws need
-        # it; the kernel's grasp evaluation takes none and would use the floor mid-impact)
-        reps = _core.contact_reports(model, t[i], q[i], v[i], run.onset_at(t[i], nc))
-        run.hold_force[i] = sum(r.normal_force for r in reps
-                                if obj in (rc.shapes[rc.contacts[r.name].circle].body,
-                                           rc.shapes[rc.contacts[r.name].segment].body))
+        # the kernel's grasp rule with each contact's onset velocity (the hysteresis laws need it mid-impact)
+        run.hold_force[i] = _core.evaluate_grasp(model, t[i], q[i], v[i], onset=run.onset_at(t[i], nc)).hold_force
         if stroke_joint:
             j = rc.joints[stroke_joint]
             run.stroke[i] = j.from_kernel(float(np.asarray(_core.joint_coordinates(model, q[i]))[

@@ -170,4 +170,26 @@ TEST_CASE(bad_rules_are_rejected_naming_the_element) {
 
 }  // namespace
 
+TEST_CASE(onset_velocities_reach_the_hysteresis_law_as_in_the_contact_reports) {
+  // Hunt-Crossley contacts, the disk moving down into the floor: F_N = K d^n (1 + chi d_dot / v_onset).
+  ModelSpec s = disk_between(2 * kR - 2e-4);
+  for (ContactSpec& c : s.contacts) {
+    c.law.type = ContactLawType::HuntCrossley;
+    c.law.restitution = 0.5;
+  }
+  const Model m(s);
+  const Eigen::VectorXd q = at(kR - 1e-4), v = Eigen::Vector3d(0.0, -0.05, 0.0);
+  const Eigen::VectorXd onset = Eigen::Vector2d(0.2, 0.3);  // m/s, well above the floor
+  double reported = 0.0;
+  for (const ContactReport& r : contact_reports(m, kInf, q, v, onset)) reported += r.normal_force;
+  const GraspEvaluation with = evaluate_grasp(m, kInf, q, v, onset);
+  CHECK(rel(with.hold_force, reported) <= 1e-12);
+  // Floor (bottom): d_dot = +0.05 m/s, v_onset 0.2; ceiling (top): d_dot = -0.05, v_onset 0.3.
+  const double chi = s.contacts[0].law.hysteresis_factor(), f = kK * std::pow(1e-4, kN);
+  CHECK(rel(with.hold_force, f * (1 + chi * 0.05 / 0.2) + f * (1 - chi * 0.05 / 0.3)) <= 1e-9);
+  // Without onsets the law uses its floor (0.01 m/s): a different force, as documented.
+  CHECK(rel(evaluate_grasp(m, kInf, q, v).hold_force, with.hold_force) > 1e-3);
+  CHECK_THROWS(evaluate_grasp(m, kInf, q, v, Eigen::Vector3d(0.1, 0.1, 0.1)), std::invalid_argument);
+}
+
 TEST_MAIN()

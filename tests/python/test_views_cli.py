@@ -78,3 +78,31 @@ def test_show_result_draws_a_solved_case(tmp_path):
     bad.write_text(json.dumps({"model": "static"}))
     proc = run("show", "exemplary", "--result", str(bad), "--out", str(png))
     assert proc.returncode == 1 and "no state 'q'" in proc.stderr
+
+
+def test_the_animations_hold_force_trace_is_the_kernels_grasp_rule():
+    """The F_hold trace is evaluate_grasp at every sample (with the onsets known then); at
+    the settled end it is the case's own F_hold, and mid-impact it differs from the
+    onset-free evaluation (so the onsets reach the law)."""
+    import numpy as np
+
+    from orthograsp import _core
+    from orthograsp.animate import run_with_history
+    from orthograsp.concepts import build, exemplary
+    from orthograsp.engine import evaluate
+    built = build(exemplary(), "dynamic")
+    trace = run_with_history(built)
+    res = evaluate(built, "dynamic")
+    assert res.status == "settled"
+    assert trace.hold_force[-1] == pytest.approx(res.metrics.F_hold_N, rel=1e-6)
+    nc = len(built.model.contact_names)
+    differ = [i for i in range(len(trace.t)) if trace.hold_force[i] > 1.0 and abs(
+        trace.hold_force[i] - _core.evaluate_grasp(built.model, trace.t[i], trace.q[i], trace.v[i]).hold_force)
+        > 1e-6 * trace.hold_force[i]]
+    assert differ, "no sample where the onset velocities change the contact force"
+    i = differ[0]
+    reports = _core.contact_reports(built.model, trace.t[i], trace.q[i], trace.v[i], trace.onset_at(trace.t[i], nc))
+    obj = built.rc.roles.object
+    on_object = [r.normal_force for r in reports if obj in (built.rc.shapes[built.rc.contacts[r.name].circle].body,
+                                                            built.rc.shapes[built.rc.contacts[r.name].segment].body)]
+    assert trace.hold_force[i] == pytest.approx(float(np.sum(on_object)), rel=1e-12)

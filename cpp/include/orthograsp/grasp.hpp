@@ -44,5 +44,9 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
 // The same with the contact forces at velocity v (a dynamic run's final state: its F_hold
 // includes the contact damping of the residual speeds, as the contact reports do).
 GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+// The same with each contact's onset velocity (a dynamic run mid-impact: the hysteresis
+// laws need it; one per contact pair, or empty for the laws' floor), as contact_reports.
+GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& onset);
 
 }  // namespace orthograsp
