@@ -72,6 +72,13 @@ void bind_kernel(py::module_& m) {
               },
               py::arg("model"), py::arg("q"), py::arg("name"),
               "Length of cable `name` (m): the sum of its segment lengths.");
+  def_checked(m, "actuator_force",
+              [](const Model& md, const std::string& name, Time t) {
+                return actuator_force(md, md.force_index(name), t);
+              },
+              py::arg("model"), py::arg("name"), py::arg("t"),
+              "Force (N) with which point actuator `name` pushes its points apart at time t (its pressure "
+              "profile at t times its area; t = inf: the final value).");
   def_checked(m, "constraint_residual",
               [](const Model& md, const Vec& q) { return constraint_residual(md, require_coordinates(md, q, "q")); },
               py::arg("model"), py::arg("q"), "Phi(q).");

@@ -243,6 +243,13 @@ double cable_length(const Model& m, const VecRef& q, int force) {
   return length;
 }
 
+double actuator_force(const Model& m, int force, double t) {
+  const Force& f = m.forces().at(force);
+  if (f.type != ForceType::PointActuator) throw ModelError("force element '" + f.name + "' is not a point actuator");
+  if (std::isnan(t)) throw std::invalid_argument("actuator_force: t is NaN");
+  return f.spec.pressure.at(t) * f.spec.area;
+}
+
 // ---- constraints ---------------------------------------------------------------------
 VectorXd constraint_residual(const Model& m, const VecRef& q) {
   check_sizes(m, q, "constraint_residual");

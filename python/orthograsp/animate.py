@@ -143,7 +143,7 @@ def _bounds(run: Run, times: Sequence[float], force_scale_mm_per_N: float = 0.5)
     fixations = None
     if getattr(run.built.rc, "interfaces", None) and np.asarray(run.result.lam).size == run.built.model.num_constraints:
         fixations = interfaces_json(interface_forces(run.built.rc, run.built.model, run.q[-1],
-                                                     np.asarray(run.result.lam), float(run.t[-1]), skip_ramping=True))
+                                                     np.asarray(run.result.lam), float(run.t[-1])))
     boxes.append(configuration_extent(run.built, run.q[-1], interfaces=fixations,
                                       force_scale_mm_per_N=force_scale_mm_per_N))
     b = np.array(boxes)
@@ -175,9 +175,8 @@ def draw_frame(axes: Dict[str, object], run: Run, t: float, limits, force_scale_
     model = run.built.model
     onset = run.onset_at(t, len(model.contact_names))
     fixations = None
-    if getattr(run.built.rc, "interfaces", None):  # forces on the skin (not while an actuator on one ramps up)
-        fixations = interfaces_json(interface_forces(run.built.rc, model, q, multipliers_at(model, t, q, v, onset),
-                                                     t, skip_ramping=True))
+    if getattr(run.built.rc, "interfaces", None):  # forces on the skin, the actuator's ramp included
+        fixations = interfaces_json(interface_forces(run.built.rc, model, q, multipliers_at(model, t, q, v, onset), t))
     draw_state(ax, run.built, q, t=t, v=v, onset=onset, force_scale_mm_per_N=force_scale_mm_per_N,
                limits=limits, label_forces=True, interfaces=fixations)
     phase = "placement (holds on)" if not t >= run.release_time else "released"

@@ -109,24 +109,18 @@ def _angle(model, q, body: str) -> float:
     return 0.0 if body == "ground" else float(q[model.coordinate_index(body) + 2])
 
 
-def _actuator_force_on(rc, model, q, t: float, name: str, point: str) -> np.ndarray:
-    """The force actuator `name` exerts on its end `point` (it pushes its ends apart)."""
-    a = rc.actuators[name]
-    if rc.kind == "dynamic" and a.dynamic_profile != "constant" and t < a.ramp_end:
-        raise ValueError(f"interface forces: actuator '{name}' is still ramping at t = {t:g} s "
-                         f"(evaluated at rest, after {a.ramp_end:g} s)")
+def _actuator_force_on(model, q, t: float, name: str, a, point: str) -> np.ndarray:
+    """The force actuator `name` (ends a.a, a.b) exerts on its end `point` at time t (it
+    pushes its ends apart; its magnitude is the kernel's, ramp included)."""
     pa = np.asarray(_core.point_position(model, q, a.a))
     pb = np.asarray(_core.point_position(model, q, a.b))
     u = (pb - pa) / np.linalg.norm(pb - pa)
-    return a.force * (u if point == a.b else -u)
+    return _core.actuator_force(model, name, t) * (u if point == a.b else -u)
 
 
-def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.inf,
-                     skip_ramping: bool = False) -> Dict[str, InterfaceForce]:
-    """The force on the skin at every declared interface, at state q with multipliers lam
-    (the convention of the kernel's joint_reaction). An interface whose actuator is still
-    ramping up (dynamic model, t inside the ramp) raises ValueError, or is left out with
-    skip_ramping."""
+def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.inf) -> Dict[str, InterfaceForce]:
+    """The force on the skin at every declared interface, at state q and time t with
+    multipliers lam (the convention of the kernel's joint_reaction)."""
     q = np.asarray(q, dtype=float)
     lam = np.asarray(lam, dtype=float)
     out = {}
@@ -134,13 +128,8 @@ def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = math.
         info = model.joint_info(it.joint)
         r = np.asarray(_core.joint_reaction(model, q, lam, it.joint))[:2]  # on body b
         f = r if info["body_b"] == it.skin_body else -r
-        try:
-            for a in it.actuators:
-                f = f + _actuator_force_on(rc, model, q, t, a, it.skin_point)
-        except ValueError:
-            if skip_ramping:
-                continue
-            raise
+        for a in it.actuators:
+            f = f + _actuator_force_on(model, q, t, a, rc.actuators[a], it.skin_point)
         rot = rotation(_angle(model, q, it.skin_body))
         axis = rot @ np.asarray(it.axis)
         inward = -(rot @ np.asarray(it.outward))

@@ -144,7 +144,7 @@ def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[n
         j = rc.joints[ro.stroke_joint]
         out.cylinder_length_mm = float(1e3 * j.from_kernel(jc[model.joint_index(j.name)]))
     if ro.actuator:
-        out.actuator_force_N = rc.actuators[ro.actuator].force
+        out.actuator_force_N = float(_core.actuator_force(model, ro.actuator, t))  # the kernel's, at t
     return out
 
 
@@ -225,14 +225,15 @@ def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = math.in
     for name, dq in dqs.items():
         parts = []  # every element's (and every contact side's) work, for the scale
         w_act = 0.0
-        for a in rc.actuators.values():
+        for a_name, a in rc.actuators.items():
             pa = np.asarray(_core.point_position(model, q, a.a))
             pb = np.asarray(_core.point_position(model, q, a.b))
             u = (pb - pa) / np.linalg.norm(pb - pa)
             dpa = np.asarray(_core.point_velocity(model, q, dq, a.a))
             dpb = np.asarray(_core.point_velocity(model, q, dq, a.b))
-            w_act += a.force * float(u @ (dpb - dpa))
-            parts.append(a.force * float(u @ (dpb - dpa)))
+            force = _core.actuator_force(model, a_name, t_eval)  # the kernel's, at this time
+            w_act += force * float(u @ (dpb - dpa))
+            parts.append(force * float(u @ (dpb - dpa)))
         dtheta = np.asarray(_core.joint_rates(model, q, dq))
         w_spr = 0.0
         for s in rc.springs.values():

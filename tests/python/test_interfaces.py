@@ -179,3 +179,24 @@ def test_animation_multipliers_are_the_dynamic_results(dynamic_case):
             onset[e.index] = e.velocity
     lam = multipliers_at(built.model, float(raw.time), np.asarray(raw.q), np.asarray(raw.v), onset)
     assert np.max(np.abs(lam - np.asarray(raw.lam))) <= 1e-9 * np.max(np.abs(np.asarray(raw.lam)))
+
+
+def test_the_cylinder_bracket_force_during_the_actuator_ramp_uses_the_kernels_ramp():
+    """Mid-ramp (t = 0.05 s of the 0 -> 0.1 s smoothstep) H carries the bracket's joint
+    reaction plus the cylinder's force at that time: half its final value."""
+    from orthograsp.animate import multipliers_at
+    built = build(exemplary(), "dynamic")
+    model, q = built.model, np.asarray(built.q0, dtype=float)
+    v, onset = np.zeros(model.num_coordinates), np.zeros(len(model.contact_names))
+    final = _core.actuator_force(model, "cylinder", math.inf)
+    assert _core.actuator_force(model, "cylinder", 0.05) == pytest.approx(0.5 * final, rel=1e-12)
+    lam = multipliers_at(model, 0.05, q, v, onset)
+    H = interface_forces(built.rc, model, q, lam, 0.05)["H"]
+    reaction = np.asarray(_core.joint_reaction(model, q, lam, "H"))[:2]
+    info = model.joint_info("H")
+    on_skin = reaction if info["body_b"] == built.rc.interfaces["H"].skin_body else -reaction
+    a = built.rc.actuators["cylinder"]
+    pa, pb = (np.asarray(_core.point_position(model, q, p)) for p in (a.a, a.b))
+    u = (pb - pa) / np.linalg.norm(pb - pa)
+    push = 0.5 * final * (u if built.rc.interfaces["H"].skin_point == a.b else -u)
+    assert np.allclose(H.force, on_skin + push, rtol=0, atol=1e-9 * max(1.0, final))

@@ -85,6 +85,15 @@ def test_spring_actuator_energy_and_forces():
     # Half-way through the smoothstep ramp the pressure is half.
     V_mid = 0.5 * 0.5 * (0.7 - 0.2) ** 2 - 0.5e6 * 5e-5 * length
     assert og.potential_energy(m, 0.05, q) == pytest.approx(V_mid, rel=1e-12)
+    # The actuator's force, the same profile: area x pressure, half of it mid-ramp, 0 before it.
+    assert og.actuator_force(m, "cyl", 1.0) == pytest.approx(50.0, rel=1e-15)
+    assert og.actuator_force(m, "cyl", float("inf")) == pytest.approx(50.0, rel=1e-15)
+    assert og.actuator_force(m, "cyl", 0.05) == pytest.approx(25.0, rel=1e-12)
+    assert og.actuator_force(m, "cyl", -1.0) == 0.0
+    with pytest.raises(og.ModelError, match="'crank_spring' is not a point actuator"):
+        og.actuator_force(m, "crank_spring", 1.0)
+    with pytest.raises(ValueError, match="t"):
+        og.actuator_force(m, "cyl", float("nan"))
     g = og.potential_gradient(m, 1.0, q)
     assert np.allclose(g, fd_jacobian(lambda y: og.potential_energy(m, 1.0, y), q)[0], atol=1e-7)
     H = og.potential_hessian(m, 1.0, q)

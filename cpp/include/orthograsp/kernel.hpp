@@ -34,8 +34,12 @@ Eigen::Vector2d body_point_position(const Model& m, const VecRef& q, int body, c
 VectorXd joint_coordinates(const Model& m, const VecRef& q);
 VectorXd joint_rates(const Model& m, const VecRef& q, const VecRef& v);
 // Length of cable `force` (m): the sum of its segment lengths. Throws ModelError if the
-// element is not a cable or two consecutive path points coincide.
+// element is not a cable, EvaluationError if two consecutive path points coincide at q.
 double cable_length(const Model& m, const VecRef& q, int force);
+// Force (N) with which point actuator `force` pushes its two points apart at time t: its
+// pressure profile at t times its area (t = inf: the final value). ModelError if the
+// element is not a point actuator.
+double actuator_force(const Model& m, int force, double t);
 
 // ---- constraints ---------------------------------------------------------------
 VectorXd constraint_residual(const Model& m, const VecRef& q);              // Phi, size m
