@@ -89,7 +89,7 @@ void bind_static(py::module_& m) {
       .def_field("StaticOptions", "max_starts", &StaticOptions::max_starts, "more starts raise ValueError")
       .def_field("StaticOptions", "max_total_wall_time", &StaticOptions::max_total_wall_time,
                  "s per solve (all starts and stages); status 'time_limit' when reached")
-      .def_field("StaticOptions", "threads", &StaticOptions::threads, "multistart threads (Ipopt calls are serialised)")
+      .def_field("StaticOptions", "threads", &StaticOptions::threads, "multistart threads; the fast path runs later starts ahead and its answer does not depend on them (Ipopt with MUMPS is serialised)")
       .def_field("StaticOptions", "merge_tolerance", &StaticOptions::merge_tolerance, "m / rad")
       .def_field("StaticOptions", "prune_starts", &StaticOptions::prune_starts, "stop continuing starts whose object touches nothing")
       .def("__repr__", [](const StaticOptions& o) -> std::string {
