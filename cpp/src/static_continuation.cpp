@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <sstream>
 #include <thread>
 
@@ -165,14 +166,27 @@ void parallel_for(int count, int threads, const std::function<void(int)>& fn) {
     for (int i = 0; i < count; ++i) fn(i);
     return;
   }
+  // An exception must not leave a worker thread (that would terminate the process): each
+  // item's is kept, the remaining items are skipped, and the lowest item's is rethrown here.
+  std::vector<std::exception_ptr> failed(count);
+  std::atomic<bool> stop{false};
   std::atomic<int> next{0};
   auto work = [&]() {
-    for (int i = next++; i < count; i = next++) fn(i);
+    for (int i = next++; i < count && !stop; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        failed[i] = std::current_exception();
+        stop = true;
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace orthograsp

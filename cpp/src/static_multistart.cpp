@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -246,8 +247,19 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
         for (int seen = decided.load(); pos < seen && !decided.compare_exchange_weak(seen, pos);) {
         }
     };
+    // An exception from a start (an EvaluationError at some state) must not leave a worker
+    // thread; it is kept, and rethrown below if the one-thread run would have reached it.
+    std::vector<std::exception_ptr> failed(num_starts);
     auto worker = [&]() {
-      for (int pos = next++; pos < num_starts && pos < decided && !out_of_time; pos = next++) run_position(pos);
+      for (int pos = next++; pos < num_starts && pos < decided && !out_of_time; pos = next++) {
+        try {
+          run_position(pos);
+        } catch (...) {
+          failed[pos] = std::current_exception();
+          for (int seen = decided.load(); pos < seen && !decided.compare_exchange_weak(seen, pos);) {
+          }
+        }
+      }
     };
     // The nearest start usually decides: it runs alone; the others run ahead only after it.
     if (num_starts > 0) run_position(next++);
@@ -259,6 +271,8 @@ Result StaticSolver::multistart(const Eigen::VectorXd& q0, const Eigen::MatrixXd
     for (auto& t : pool) t.join();
     // In order, up to the deciding start; starts after it ran only speculatively.
     const int last = std::min(decided.load(), num_starts - 1);
+    for (int pos = 0; pos <= last; ++pos)
+      if (failed[pos]) std::rethrow_exception(failed[pos]);
     for (int pos = 0; pos < num_starts; ++pos) {
       if (!ran[pos]) continue;
       if (pos > last || ran[pos] == 2) {

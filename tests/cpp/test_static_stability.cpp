@@ -12,6 +12,7 @@
 #include "check.hpp"
 #include "models.hpp"
 #include "orthograsp/kernel.hpp"
+#include "orthograsp/static_problem.hpp"
 #include "orthograsp/static_solver.hpp"
 
 using namespace orthograsp;
@@ -263,5 +264,24 @@ TEST_CASE(bad_options_are_rejected) {
 }
 
 }  // namespace
+
+TEST_CASE(parallel_for_rethrows_instead_of_terminating) {
+  // An item's exception on a worker thread reaches the caller (the lowest failing item's),
+  // on one thread and on two, and the others' work is not lost before it.
+  for (int threads : {1, 2}) {
+    std::vector<int> done(8, 0);
+    std::string message;
+    try {
+      parallel_for(8, threads, [&](int i) {
+        if (i == 5) throw EvaluationError("item 5 fails");
+        done[i] = 1;
+      });
+    } catch (const EvaluationError& e) {
+      message = e.what();
+    }
+    CHECK(message == "item 5 fails");
+    CHECK(done[0] == 1);
+  }
+}
 
 TEST_MAIN()
