@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "orthograsp/kernel.hpp"

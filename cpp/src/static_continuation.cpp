@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <sstream>
 #include <thread>
 
 #include "orthograsp/static_problem.hpp"

@@ -222,6 +222,7 @@ def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = math.in
     shapes = rc.shapes
     terms = {}
     sizes = {}
+    forces = {a: _core.actuator_force(model, a, t_eval) for a in rc.actuators}  # the kernel's, at this time
     for name, dq in dqs.items():
         parts = []  # every element's (and every contact side's) work, for the scale
         w_act = 0.0
@@ -231,7 +232,7 @@ def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = math.in
             u = (pb - pa) / np.linalg.norm(pb - pa)
             dpa = np.asarray(_core.point_velocity(model, q, dq, a.a))
             dpb = np.asarray(_core.point_velocity(model, q, dq, a.b))
-            force = _core.actuator_force(model, a_name, t_eval)  # the kernel's, at this time
+            force = forces[a_name]
             w_act += force * float(u @ (dpb - dpa))
             parts.append(force * float(u @ (dpb - dpa)))
         dtheta = np.asarray(_core.joint_rates(model, q, dq))
