@@ -147,3 +147,21 @@ def test_cli_usage_errors_name_the_option(tmp_path, capsys, args, message):
     from orthograsp.cli import main
     assert main(["sweep", "exemplary", "--out", str(tmp_path / "x"), *args]) == 1
     assert message in capsys.readouterr().err
+
+
+def test_a_sweep_with_no_answered_case_exits_non_zero(tmp_path, capsys):
+    from orthograsp.cli import main
+    # L_B = 500 mm and 600 mm: the orthosis loop cannot close, so every case is rejected
+    out = tmp_path / "x"
+    assert main(["sweep", "exemplary", "--model", "static", "--grid", "L_B_mm=500:600:2", "--out", str(out),
+                 "--no-progress"]) == 1
+    err = capsys.readouterr().err
+    assert "none of the 2 cases was answered (2 invalid)" in err
+    rows = pd.read_csv(out / "results.csv")
+    assert list(rows["status"]) == ["invalid", "invalid"]  # the record of why stays
+
+
+def test_a_sweep_with_one_answered_case_exits_zero(tmp_path):
+    from orthograsp.cli import main
+    assert main(["sweep", "exemplary", "--model", "static", "--grid", "L_B_mm=25:500:2", "--out", str(tmp_path / "y"),
+                 "--no-progress"]) == 0

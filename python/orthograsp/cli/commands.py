@@ -446,6 +446,20 @@ def _cmd_sweep(args) -> int:
         print_uncertainty(un)
         extra += ", uncertainty.json, uncertainty.csv, uncertainty_samples.csv, uncertainty.png"
     print(f"written: {args.out}/results.csv, results.parquet, sweep.json{extra}")
+    return _sweep_exit(run.counts)
+
+
+def _sweep_exit(counts) -> int:
+    """1 when no case of the sweep was answered (every one failed or was rejected): its files
+    record why, row by row, but the run told the designer nothing about the design."""
+    from ..engine.status import ANSWERED
+
+    total = sum(counts.values())
+    if total and not any(s in ANSWERED for s in counts):
+        print(f"sweep: none of the {total} cases was answered ("
+              + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())) + "); results.csv's reason column says why",
+              file=sys.stderr)
+        return 1
     return 0
 
 

@@ -10,7 +10,7 @@ import enum
 
 from .. import _core
 
-__all__ = ["CaseStatus", "dynamic_case_status"]
+__all__ = ["CaseStatus", "ANSWERED", "dynamic_case_status"]
 
 CaseStatus = enum.StrEnum(
     "CaseStatus",
@@ -19,6 +19,11 @@ CaseStatus = enum.StrEnum(
 )
 CaseStatus.__doc__ = ("A case's status: every kernel SolveStatus (converged, no_grasp, settled, ...), "
                       "plus INVALID, a concept rejected before solving.")
+
+# The statuses that answer the design question, holding or not: a verified static equilibrium
+# (with or without a grasp) or a settled dynamic run. The others (failed, infeasible, invalid,
+# not_converged, ...) give no answer about the design.
+ANSWERED = frozenset({CaseStatus.CONVERGED, CaseStatus.NO_GRASP, CaseStatus.SETTLED})
 
 
 def dynamic_case_status(kernel_status, holds: bool) -> "CaseStatus":
