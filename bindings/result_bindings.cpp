@@ -18,11 +18,26 @@ namespace orthograsp_bindings {
 
 namespace {
 
-// The Python member name of a status: its name upper-cased ("no_grasp" -> NO_GRASP).
-std::string member_name(SolveStatus s) {
+// The Python member name of a kernel enum value: its to_string upper-cased ("no_grasp" -> NO_GRASP).
+template <class Enum>
+std::string member_name(Enum s) {
   std::string name = to_string(s);
   for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return name;
+}
+
+// An enum.StrEnum `name` in module m whose members are `values`, named by member_name and
+// valued by to_string; held for the module's lifetime (one reference, never released), so
+// properties can build members from the returned handle.
+template <class Enum, size_t N>
+py::handle str_enum(py::module_& m, const char* name, const Enum (&values)[N], const char* doc) {
+  py::list members;
+  for (Enum s : values) members.append(py::make_tuple(member_name(s), to_string(s)));
+  py::object e = py::module_::import("enum").attr("StrEnum")(name, members);
+  e.attr("__module__") = m.attr("__name__");
+  e.attr("__doc__") = doc;
+  m.attr(name) = e;
+  return e.inc_ref();
 }
 
 }  // namespace
@@ -31,15 +46,11 @@ void bind_result(py::module_& m) {
   // SolveStatus in Python: an enum.StrEnum whose members are the kernel's statuses, named
   // by to_string upper-cased, valued by to_string. A member is a str, so a status compares,
   // prints and serialises (CSV, JSON) as the name the kernel gives it.
-  py::list members;
-  for (SolveStatus s : kSolveStatuses) members.append(py::make_tuple(member_name(s), to_string(s)));
-  py::object status_enum = py::module_::import("enum").attr("StrEnum")("SolveStatus", members);
-  status_enum.attr("__module__") = m.attr("__name__");
-  status_enum.attr("__doc__") = "How a solve ended (the kernel's statuses); str() is the name in result files.";
-  m.attr("SolveStatus") = status_enum;
-  // Held for the module's lifetime (one reference, never released): SolveState.status builds
-  // its members from it.
-  const py::handle status_class = status_enum.inc_ref();
+  const py::handle status_class = str_enum(m, "SolveStatus", kSolveStatuses,
+                                           "How a solve ended (the kernel's statuses); str() is the name in result files.");
+  const py::handle verdict_class =
+      str_enum(m, "StabilityVerdict", kStabilityVerdicts,
+               "The static equilibrium's second-order verdict; str() is the name in result files.");
   py::class_<ContactReport>(m, "ContactReport", "One contact pair's state (SI units, world frame).")
       .def_readonly("name", &ContactReport::name)
       .def_readonly("pair", &ContactReport::pair)
@@ -96,7 +107,12 @@ void bind_result(py::module_& m) {
       .def_readonly("stable", &Stability::stable)
       .def_readonly("min_eigenvalue", &Stability::min_eigenvalue)
       .def_readonly("null_space_dimension", &Stability::null_space_dimension)
-      .def_readonly("verdict", &Stability::verdict);
+      .def_property_readonly(
+          "verdict", [verdict_class](const Stability& s) { return verdict_class(to_string(s.verdict)); },
+          "StabilityVerdict")
+      .def_readonly("not_evaluated_because", &Stability::not_evaluated_because,
+                    "why the verdict is not_evaluated ('' otherwise)")
+      .def_property_readonly("text", &Stability::text, "the verdict as one phrase: 'stable', 'not evaluated: failed'");
   py::class_<Minimum>(m, "Minimum")
       .def_readonly("q", &Minimum::q)
       .def_readonly("energy", &Minimum::energy)

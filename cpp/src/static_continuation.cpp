@@ -196,7 +196,7 @@ StaticResult finish_static_result(const Model& model, const StageState& s, const
   if (r.success)
     r.stability = evaluate_stability(problem, s.q, check, options);
   else
-    r.stability.verdict = std::string("not evaluated: ") + to_string(r.status);
+    r.stability.not_evaluated_because = to_string(r.status);
 
   auto& st = r.statistics;
   st["energy"] = potential_energy(model, kStaticTime, s.q);

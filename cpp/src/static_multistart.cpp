@@ -193,7 +193,7 @@ class MultistartRun {
       r.reason = "no start converged (" + std::to_string(assembly_failures()) + " of " + std::to_string(num_starts_) +
                  " starts could not be assembled)";
       if (!finals_.empty()) r.reason += "; first failure: " + finals_.front().reason;
-      r.stability.verdict = "not evaluated: failed";
+      r.stability.not_evaluated_because = "failed";
     }
     return r;
   }

@@ -100,7 +100,7 @@ StaticResult StaticSolver::solve(const Eigen::VectorXd& q0) const {
     r.status = SolveStatus::Failed;
     r.reason = std::string("assembly of the start failed: ") + e.what();
     r.q = q0;
-    r.stability.verdict = "not evaluated: failed";
+    r.stability.not_evaluated_because = "failed";
     r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.statistics["wall_time"] = r.wall_time;
     return r;

@@ -13,7 +13,7 @@ Stability evaluate_stability(const StaticProblem& problem, const VectorXd& q, co
   Stability s;
   const int n = problem.num_variables();
   if (n == 0) {
-    s.verdict = "not evaluated: no free coordinates";
+    s.not_evaluated_because = "no free coordinates";
     return s;
   }
   const VectorXd x = problem.variables(q);
@@ -45,7 +45,7 @@ Stability evaluate_stability(const StaticProblem& problem, const VectorXd& q, co
   s.evaluated = true;
   if (Z.cols() == 0) {
     s.stable = true;  // the constraints alone pin the configuration
-    s.verdict = "stable";
+    s.verdict = StabilityVerdict::Stable;
     return s;
   }
   const MatrixXd H = problem.lagrangian_hessian(x, 1.0, check.lambda_scaled, check.mu_scaled);
@@ -56,11 +56,11 @@ Stability evaluate_stability(const StaticProblem& problem, const VectorXd& q, co
   const double scale = std::max(1.0, ev.cwiseAbs().maxCoeff());
   if (ev[0] > options.stability_tolerance * scale) {
     s.stable = true;
-    s.verdict = "stable";
+    s.verdict = StabilityVerdict::Stable;
   } else if (ev[0] < -options.stability_tolerance * scale) {
-    s.verdict = "unstable";
+    s.verdict = StabilityVerdict::Unstable;
   } else {
-    s.verdict = "neutral";
+    s.verdict = StabilityVerdict::Neutral;
   }
   return s;
 }

@@ -88,7 +88,7 @@ StaticResult StaticSolver::solve_warm(const StaticResult& previous, const Eigen:
   std::string why;
   if (!r.success) why = std::string("not converged: ") + to_string(r.status);
   else if (!r.grasp.holds) why = "does not hold: " + r.grasp.explanation;
-  else if (!r.stability.stable) why = "not stable: " + r.stability.verdict;
+  else if (!r.stability.stable) why = "not stable: " + r.stability.text();
   else if (previous.grasp.touching != r.grasp.touching) why = "the touching contacts changed";
   if (!why.empty()) return fall_back(why, r.statistics);
 

@@ -161,12 +161,21 @@ class Degradation:
     fallbacks: List[str]
     degraded: bool
 
+class StabilityVerdict(enum.StrEnum):
+    """The static equilibrium's second-order verdict; a member is its name in result files (str)."""
+    NOT_EVALUATED = "not_evaluated"  # not computed: not_evaluated_because says why
+    STABLE = "stable"                # reduced Hessian positive definite
+    UNSTABLE = "unstable"            # a negative eigenvalue
+    NEUTRAL = "neutral"              # smallest eigenvalue zero within the tolerance
+
 class Stability:
     evaluated: bool
     stable: bool
     min_eigenvalue: float
     null_space_dimension: int
-    verdict: str
+    verdict: StabilityVerdict
+    not_evaluated_because: str  # '' unless verdict is NOT_EVALUATED
+    text: str                   # the verdict as one phrase: 'stable', 'not evaluated: failed'
 
 # The grasp rule (cpp/include/orthograsp/grasp.hpp), set with ModelSpec.set_grasp_rule(
 # object_body, groups: dict[str, list[str]], contact_force_threshold=0.5, net_force_ratio=0.01)

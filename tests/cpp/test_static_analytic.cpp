@@ -203,7 +203,7 @@ TEST(StaticAnalytic, FourBarEquilibriumAndReactions) {
     const double lscale = lambda17.cwiseAbs().maxCoeff();
     CHECK((r.lambda - lambda17).cwiseAbs().maxCoeff() <= 1e-8 * lscale);
     if (backend == StaticBackend::Ipopt) CHECK(r.statistics.at("multipliers_from_backend") == 1.0);
-    CHECK(r.stability.verdict == "stable");  // spring against torque: a minimum
+    CHECK(r.stability.verdict == StabilityVerdict::Stable);  // spring against torque: a minimum
     results[i++] = r;
   }
   CHECK((results[0].q - results[1].q).cwiseAbs().maxCoeff() <= 1e-6 * results[0].q.cwiseAbs().maxCoeff());

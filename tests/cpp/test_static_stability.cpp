@@ -62,12 +62,12 @@ TEST(StaticStability, InvertedPendulumVerdicts) {
       const double ratio = kHalfLength / o.length_scale;
       const double expected = (k - mgl * std::sin(theta)) / E / (1.0 + ratio * ratio);
       CHECK_REL_NEAR(r.stability.min_eigenvalue, expected, 1e-6);
-      CHECK(r.stability.verdict == (expected > 0 ? "stable" : "unstable"));
+      CHECK(r.stability.verdict == (expected > 0 ? StabilityVerdict::Stable : StabilityVerdict::Unstable));
       CHECK(r.stability.stable == (expected > 0));
       if (backend == StaticBackend::Ipopt) {
         // Ipopt stops at the stationary start: the saddle must be called unstable there.
         CHECK_NEAR(theta, kPi / 2, 1e-9);
-        CHECK(r.stability.verdict == (k < mgl ? "unstable" : "stable"));
+        CHECK(r.stability.verdict == (k < mgl ? StabilityVerdict::Unstable : StabilityVerdict::Stable));
       }
     }
   }
@@ -132,7 +132,7 @@ TEST(StaticStability, SaddleIsNeverAStableGrasp) {
       CHECK(!(m.grasp.holds && m.stability.stable));
       if (std::abs(m.q[3]) < 1e-9 && m.grasp.holds) {
         found_saddle = true;
-        CHECK(m.stability.verdict == "unstable");
+        CHECK(m.stability.verdict == StabilityVerdict::Unstable);
         CHECK(m.stability.min_eigenvalue < 0.0);
       }
     }
@@ -245,7 +245,7 @@ TEST(StaticStability, IterationCapIsReportedNotThrown) {
     CHECK(!r.success);
     CHECK(r.status == SolveStatus::NotConverged || r.status == SolveStatus::Failed);
     CHECK(r.reason.find("code") != std::string::npos);
-    CHECK(r.stability.verdict.find("not evaluated") == 0);
+    CHECK(r.stability.verdict == StabilityVerdict::NotEvaluated && r.stability.text().find("not evaluated: ") == 0);
   }
 }
 

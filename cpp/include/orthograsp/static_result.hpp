@@ -12,6 +12,25 @@
 
 namespace orthograsp {
 
+// The second-order verdict: the reduced Hessian's smallest eigenvalue positive (Stable),
+// negative (Unstable), zero within the tolerance (Neutral), or not computed.
+enum class StabilityVerdict { NotEvaluated, Stable, Unstable, Neutral };
+
+inline constexpr StabilityVerdict kStabilityVerdicts[] = {
+    StabilityVerdict::NotEvaluated, StabilityVerdict::Stable, StabilityVerdict::Unstable,
+    StabilityVerdict::Neutral};
+
+// The verdict's name in result files: "not_evaluated", "stable", "unstable", "neutral".
+constexpr const char* to_string(StabilityVerdict v) {
+  switch (v) {
+    case StabilityVerdict::NotEvaluated: return "not_evaluated";
+    case StabilityVerdict::Stable: return "stable";
+    case StabilityVerdict::Unstable: return "unstable";
+    case StabilityVerdict::Neutral: return "neutral";
+  }
+  return "unknown";
+}
+
 // Second-order check at a static equilibrium: the Hessian of the Lagrangian reduced to
 // the null space of the active constraints' Jacobian.
 struct Stability {
@@ -19,7 +38,13 @@ struct Stability {
   bool stable = false;
   double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
   int null_space_dimension = 0;
-  std::string verdict;  // "stable", "unstable", "neutral" or why it was not evaluated
+  StabilityVerdict verdict = StabilityVerdict::NotEvaluated;
+  std::string not_evaluated_because;  // NotEvaluated only: "failed", "no free coordinates", ...
+  // The verdict as one phrase for messages: "stable", ..., "not evaluated: failed".
+  std::string text() const {
+    return verdict == StabilityVerdict::NotEvaluated ? "not evaluated: " + not_evaluated_because
+                                                     : std::string(to_string(verdict));
+  }
 };
 
 // One distinct local minimum found by a multistart.

@@ -59,8 +59,11 @@ def grasp_dict(g: "_core.GraspEvaluation") -> Dict[str, Any]:
 
 
 def _stability_dict(s) -> Dict[str, Any]:
-    return {"verdict": s.verdict, "stable": bool(s.stable), "evaluated": bool(s.evaluated),
-            "min_eigenvalue": json_number(s.min_eigenvalue), "null_space_dimension": int(s.null_space_dimension)}
+    out = {"verdict": s.verdict, "stable": bool(s.stable), "evaluated": bool(s.evaluated),
+           "min_eigenvalue": json_number(s.min_eigenvalue), "null_space_dimension": int(s.null_space_dimension)}
+    if s.not_evaluated_because:
+        out["not_evaluated_because"] = s.not_evaluated_because
+    return out
 
 
 # ---- the engine -------------------------------------------------------------------------------
@@ -132,7 +135,7 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
     out.interfaces = case_interfaces(built, res, q)
     out.checks = equilibrium_checks(rc, model, q, out.grasp, STATIC_TIME)
     if out.success and not res.stability.stable:
-        out.flags.append(Flag(FlagKind.STABILITY, f"stability: {res.stability.verdict}"))
+        out.flags.append(Flag(FlagKind.STABILITY, f"stability: {res.stability.text}"))
     out.flags += limit_flags(built, q) + indentation_flags(built, out.metrics)
     if out.success:
         out.flags += equilibrium_flags(out.checks)
