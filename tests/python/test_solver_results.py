@@ -77,3 +77,20 @@ def test_the_stub_declares_the_bound_result_attributes():
         inherited = set().union(*(attributes(getattr(og, b)) for b in bases)) if bases else set()
         assert declared == attributes(bound) - inherited, name
         assert [b.__name__ for b in bound.__bases__ if b is not og.SolveState.__base__] == bases, name
+
+
+def test_the_stability_verdict_is_an_enum_with_its_reason_apart():
+    model, d = squeezed_disk(), 1e-4
+    o = og.StaticOptions()
+    o.fixed_coordinates = [0, 2]  # only the height is free: pinned between the plates, a minimum
+    r = og.StaticSolver(model, o).solve(np.array([0.0, R - d, 0.0]))
+    assert r.stability.verdict is og.StabilityVerdict.STABLE and r.stability.verdict == "stable"
+    assert r.stability.not_evaluated_because == "" and r.stability.text == "stable"
+    assert [v.value for v in og.StabilityVerdict] == ["not_evaluated", "stable", "unstable", "neutral"]
+    # One iteration from 5 mm into the ceiling cannot reach the equilibrium: no verdict, and why.
+    o.max_iterations = 1
+    bad = og.StaticSolver(model, o).solve(np.array([0.0, R + 5e-3, 0.0]))
+    assert bad.status == og.SolveStatus.NOT_CONVERGED
+    assert bad.stability.verdict is og.StabilityVerdict.NOT_EVALUATED
+    assert bad.stability.not_evaluated_because == "not_converged"
+    assert bad.stability.text == "not evaluated: not_converged"
