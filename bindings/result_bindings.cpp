@@ -48,6 +48,8 @@ void bind_result(py::module_& m) {
   // prints and serialises (CSV, JSON) as the name the kernel gives it.
   const py::handle status_class = str_enum(m, "SolveStatus", kSolveStatuses,
                                            "How a solve ended (the kernel's statuses); str() is the name in result files.");
+  const py::handle kind_class = str_enum(m, "EventKind", kEventKinds,
+                                         "What happened at a dynamic run's event; str() is the name in result files.");
   const py::handle verdict_class =
       str_enum(m, "StabilityVerdict", kStabilityVerdicts,
                "The static equilibrium's second-order verdict; str() is the name in result files.");
@@ -75,12 +77,13 @@ void bind_result(py::module_& m) {
       .def_readonly("force_moment", &JointReaction::force_moment, "(Fx, Fy, M) on body B, N and N m");
   py::class_<Event>(m, "Event")
       .def_readonly("time", &Event::time)
-      .def_readonly("kind", &Event::kind)
+      .def_property_readonly(
+          "kind", [kind_class](const Event& e) { return kind_class(to_string(e.kind)); }, "EventKind")
       .def_readonly("name", &Event::name)
       .def_readonly("index", &Event::index)
       .def_readonly("velocity", &Event::velocity)
       .def("__repr__", [](const Event& e) {
-        return "<Event " + e.kind + " '" + e.name + "' t=" + std::to_string(e.time) + ">";
+        return "<Event " + std::string(to_string(e.kind)) + " '" + e.name + "' t=" + std::to_string(e.time) + ">";
       });
   py::class_<History>(m, "History")
       .def_readonly("t", &History::t)

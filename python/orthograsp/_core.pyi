@@ -140,9 +140,17 @@ class JointReaction:
     joint: str
     force_moment: Array
 
+class EventKind(enum.StrEnum):
+    """What happened at a dynamic run's event; a member is its name in result files (str)."""
+    ONSET = "onset"            # a contact closed
+    SEPARATION = "separation"  # a contact opened
+    LIMIT = "limit"            # a joint reached a limit's stop
+    LIMIT_EXIT = "limit_exit"  # ... and left it
+    RELEASE = "release"        # a hold let go
+
 class Event:
     time: float
-    kind: str
+    kind: EventKind
     name: str
     index: int
     velocity: float

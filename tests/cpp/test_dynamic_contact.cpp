@@ -11,7 +11,7 @@ using namespace dyn_fixtures;
 
 namespace {
 
-std::vector<Event> events_of(const DynamicResult& r, const std::string& kind) {
+std::vector<Event> events_of(const DynamicResult& r, EventKind kind) {
   std::vector<Event> e;
   for (const auto& ev : r.events)
     if (ev.kind == kind) e.push_back(ev);
@@ -80,11 +80,11 @@ TEST(DynamicContact, ImpactRestitutionPerImpact) {
     const Eigen::Vector3d q0(0.0, d.radius + gap0, 0.0), v0(0.0, -v_impact, 0.0);
     const DynamicResult r = DynamicSolver(model, contact_options()).simulate(q0, v0, 0.03);
     CHECK(r.status == SolveStatus::Completed);
-    const auto onsets = events_of(r, "onset"), separations = events_of(r, "separation");
+    const auto onsets = events_of(r, EventKind::Onset), separations = events_of(r, EventKind::Separation);
     CHECK(onsets.size() == 1);
     CHECK(separations.size() == 1);
     if (onsets.size() != 1 || separations.size() != 1) {
-      for (const auto& e : r.events) std::printf("    %s t = %.6f v = %.6f\n", e.kind.c_str(), e.time, e.velocity);
+      for (const auto& e : r.events) std::printf("    %s t = %.6f v = %.6f\n", to_string(e.kind), e.time, e.velocity);
       continue;
     }
     CHECK_REL_NEAR(onsets[0].velocity, v_impact, 1e-7);  // free flight: constant speed, to rtol
@@ -116,13 +116,13 @@ TEST(DynamicContact, BouncingDiskOneOnsetPerImpact) {
   int sampled_impacts = 0;
   for (int i = 0; i + 1 < r.history.t.size(); ++i)
     if (r.history.q(i, 1) - d.radius >= 0.0 && r.history.q(i + 1, 1) - d.radius < 0.0) ++sampled_impacts;
-  const auto onsets = events_of(r, "onset");
+  const auto onsets = events_of(r, EventKind::Onset);
   std::printf("  %zu onsets, %d impacts in the sampled history, %zu events\n", onsets.size(), sampled_impacts,
               r.events.size());
   CHECK(onsets.size() >= 3);
   CHECK(static_cast<int>(onsets.size()) == sampled_impacts);
   for (size_t i = 0; i < r.events.size(); ++i)
-    CHECK(r.events[i].kind == (i % 2 == 0 ? "onset" : "separation"));
+    CHECK(r.events[i].kind == (i % 2 == 0 ? EventKind::Onset : EventKind::Separation));
   for (size_t i = 2; i < r.events.size(); i += 2)
     CHECK_REL_NEAR(r.events[i].velocity, r.events[i - 1].velocity, 1e-6);
 }

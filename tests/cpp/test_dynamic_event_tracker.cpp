@@ -75,7 +75,7 @@ TEST(DynamicEventTracker, OnsetAndSeparationSetAndResetTheOnsetVelocity) {
   CHECK(tracker.apply_roots(0.1, at_contact, down, {-1, 0, 0}, onset, events));
   CHECK(tracker.in_contact(0));
   CHECK_NEAR(onset[0], 0.7, 1e-12);
-  CHECK(events.size() == 1 && events[0].kind == "onset" && events[0].name == "disk_floor");
+  CHECK(events.size() == 1 && events[0].kind == EventKind::Onset && events[0].name == "disk_floor");
   CHECK_NEAR(events[0].velocity, 0.7, 1e-12);
   // A second falling root while in contact changes nothing: ignored, no restart.
   CHECK(!tracker.apply_roots(0.11, at_contact, down, {-1, 0, 0}, onset, events));
@@ -84,7 +84,7 @@ TEST(DynamicEventTracker, OnsetAndSeparationSetAndResetTheOnsetVelocity) {
   CHECK(tracker.apply_roots(0.2, at_contact, up, {+1, 0, 0}, onset, events));
   CHECK(!tracker.in_contact(0));
   CHECK(onset[0] == 0.0);
-  CHECK(events.size() == 2 && events[1].kind == "separation");
+  CHECK(events.size() == 2 && events[1].kind == EventKind::Separation);
   CHECK_NEAR(events[1].velocity, 0.4, 1e-12);
   CHECK(tracker.root_events() == 2);
 }
@@ -98,7 +98,7 @@ TEST(DynamicEventTracker, LimitsEngageAndRelease) {
   std::vector<Event> events;
   const Eigen::Vector3d q(0.0, 0.05, 0.0), down(0.0, -0.3, 0.0);
   CHECK(tracker.apply_roots(0.3, q, down, {0, 0, +1}, onset, events));  // upper distance rises: exit
-  CHECK(events.size() == 1 && events[0].kind == "limit_exit" && events[0].name == "slide");
+  CHECK(events.size() == 1 && events[0].kind == EventKind::LimitExit && events[0].name == "slide");
   CHECK_NEAR(events[0].velocity, -0.3, 1e-12);  // the coordinate rate
   CHECK(!tracker.in_stop(1));
   CHECK(!tracker.apply_roots(0.31, q, down, {0, +1, 0}, onset, events));  // lower distance rising: not engaged
@@ -110,7 +110,7 @@ TEST(DynamicEventTracker, ReleasesAndTheSwitchingSchedule) {
   const EventTracker tracker(m);
   std::vector<Event> events;
   tracker.add_releases(0.5, events);
-  CHECK(events.size() == 1 && events[0].kind == "release" && events[0].name == "hold_5" && events[0].time == 0.5);
+  CHECK(events.size() == 1 && events[0].kind == EventKind::Release && events[0].name == "hold_5" && events[0].time == 0.5);
   SwitchSchedule schedule(m, 0.0, 1.0);
   CHECK(schedule.last_switch() == 0.5);
   CHECK(schedule.next_stop() == 0.2 && !schedule.at_end());

@@ -34,15 +34,15 @@ TEST(DynamicEvents, HoldReleaseThenDropAndSettle) {
   o.settle_speed = 1e-7;
   const DynamicResult r = DynamicSolver(model, o).solve(Eigen::Vector3d(0.0, d.radius + 0.03, 0.0));
   std::printf("  %s: %s\n", to_string(r.status), r.reason.c_str());
-  for (const auto& e : r.events) std::printf("    %-10s %-10s t = %.6f v = %.4f\n", e.kind.c_str(), e.name.c_str(), e.time, e.velocity);
+  for (const auto& e : r.events) std::printf("    %-10s %-10s t = %.6f v = %.4f\n", to_string(e.kind), e.name.c_str(), e.time, e.velocity);
   CHECK(r.status == SolveStatus::Settled);
   CHECK(!r.events.empty());
   if (r.events.empty()) return;
-  CHECK(r.events[0].kind == "release" && r.events[0].name == "fixture");
+  CHECK(r.events[0].kind == EventKind::Release && r.events[0].name == "fixture");
   CHECK(r.events[0].time == 0.15);
   // Held at the fixture's static sag m g / k below the target, then free fall from there.
   const double drop = 0.03 - d.mass * kG / hold.stiffness;
-  CHECK(r.events.size() >= 2 && r.events[1].kind == "onset");
+  CHECK(r.events.size() >= 2 && r.events[1].kind == EventKind::Onset);
   if (r.events.size() >= 2) {
     CHECK_NEAR(r.events[1].time, 0.15 + std::sqrt(2 * drop / kG), 1e-5);
     CHECK_NEAR(r.events[1].velocity, std::sqrt(2 * kG * drop), 1e-4);
@@ -90,7 +90,7 @@ TEST(DynamicEvents, StrokeLimitIsAStiffStop) {
     CHECK(r.status == SolveStatus::Settled);
     CHECK(!r.events.empty());
     if (r.events.empty()) continue;
-    CHECK(r.events[0].kind == "limit" && r.events[0].name == "stroke");
+    CHECK(r.events[0].kind == EventKind::Limit && r.events[0].name == "stroke");
     // Uniform acceleration F/m over 0.02 m: rate sqrt(2 F/m * 0.02) at the stop.
     CHECK_NEAR(r.events[0].velocity, std::sqrt(2 * 2.0 / 0.05 * 0.02), 1e-5);
     CHECK_REL_NEAR(r.q[0] - 0.02, 2.0 / 1e4, 1e-6);

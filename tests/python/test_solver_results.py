@@ -94,3 +94,11 @@ def test_the_stability_verdict_is_an_enum_with_its_reason_apart():
     assert bad.stability.verdict is og.StabilityVerdict.NOT_EVALUATED
     assert bad.stability.not_evaluated_because == "not_converged"
     assert bad.stability.text == "not evaluated: not_converged"
+
+
+def test_an_event_kind_is_an_enum():
+    model, d = squeezed_disk(), 1e-4
+    r = og.DynamicSolver(model).solve(np.array([0.0, R + 1e-3, 0.0]))  # dropped onto the floor from 1 mm
+    kinds = {e.kind for e in r.events}
+    assert og.EventKind.ONSET in kinds and all(isinstance(k, og.EventKind) for k in kinds)
+    assert [k.value for k in og.EventKind] == ["onset", "separation", "limit", "limit_exit", "release"]

@@ -11,10 +11,29 @@
 
 namespace orthograsp {
 
+// What happened at an event: a contact closed (Onset) or opened (Separation), a joint
+// reached a limit's stop (Limit) or left it (LimitExit), a hold let go (Release).
+enum class EventKind { Onset, Separation, Limit, LimitExit, Release };
+
+inline constexpr EventKind kEventKinds[] = {EventKind::Onset, EventKind::Separation, EventKind::Limit,
+                                            EventKind::LimitExit, EventKind::Release};
+
+// The kind's name in result files: "onset", "separation", "limit", "limit_exit", "release".
+constexpr const char* to_string(EventKind k) {
+  switch (k) {
+    case EventKind::Onset: return "onset";
+    case EventKind::Separation: return "separation";
+    case EventKind::Limit: return "limit";
+    case EventKind::LimitExit: return "limit_exit";
+    case EventKind::Release: return "release";
+  }
+  return "unknown";
+}
+
 // A discrete event of a dynamic run.
 struct Event {
   double time = 0.0;
-  std::string kind;   // "onset", "separation", "limit", "release"
+  EventKind kind = EventKind::Onset;
   std::string name;   // contact pair, joint or force element
   int index = -1;     // its index in the model
   double velocity = 0.0;  // onset: approach velocity (m/s, > 0 closing); limit: coordinate rate

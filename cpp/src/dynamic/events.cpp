@@ -89,11 +89,11 @@ bool EventTracker::apply_roots(double t, const VectorXd& q, const VectorXd& v, c
       if (falling && !in_contact_[r]) {
         in_contact_[r] = 1;
         onset[r] = std::max(rate, 0.0);
-        events.push_back(Event{t, "onset", m.contacts()[r].name, r, rate});
+        events.push_back(Event{t, EventKind::Onset, m.contacts()[r].name, r, rate});
       } else if (!falling && in_contact_[r]) {
         in_contact_[r] = 0;
         onset[r] = 0.0;
-        events.push_back(Event{t, "separation", m.contacts()[r].name, r, -rate});
+        events.push_back(Event{t, EventKind::Separation, m.contacts()[r].name, r, -rate});
       } else {
         ++ignored_roots_;
         continue;
@@ -103,10 +103,10 @@ bool EventTracker::apply_roots(double t, const VectorXd& q, const VectorXd& v, c
       const int j = limits_[i].joint;
       if (falling && !in_stop_[i]) {
         in_stop_[i] = 1;
-        events.push_back(Event{t, "limit", m.joints()[j].name, j, rates[j]});
+        events.push_back(Event{t, EventKind::Limit, m.joints()[j].name, j, rates[j]});
       } else if (!falling && in_stop_[i]) {
         in_stop_[i] = 0;
-        events.push_back(Event{t, "limit_exit", m.joints()[j].name, j, rates[j]});
+        events.push_back(Event{t, EventKind::LimitExit, m.joints()[j].name, j, rates[j]});
       } else {
         ++ignored_roots_;
         continue;
@@ -122,7 +122,7 @@ void EventTracker::add_releases(double ts, std::vector<Event>& events) const {
   for (int k = 0; k < static_cast<int>(model_.forces().size()); ++k) {
     const Force& f = model_.forces()[k];
     if ((f.type == ForceType::BodyHold || f.type == ForceType::JointHold) && f.spec.release_time == ts)
-      events.push_back(Event{ts, "release", f.name, k, 0.0});
+      events.push_back(Event{ts, EventKind::Release, f.name, k, 0.0});
   }
 }
 

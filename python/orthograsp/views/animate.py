@@ -107,8 +107,8 @@ def run_with_history(built) -> Run:
         raise RuntimeError(f"the dynamic run recorded no history ({res.status}: {res.reason})")
     q, v = np.asarray(h.q, dtype=float), np.asarray(h.v, dtype=float)
     model, rc = built.model, built.rc
-    onsets = [(float(e.time), int(e.index), float(e.velocity)) for e in res.events if e.kind == "onset"]
-    releases = [float(e.time) for e in res.events if e.kind == "release"]
+    onsets = [(float(e.time), int(e.index), float(e.velocity)) for e in res.events if e.kind == _core.EventKind.ONSET]
+    releases = [float(e.time) for e in res.events if e.kind == _core.EventKind.RELEASE]
     run = Run(built, res, t, q, v, np.asarray(h.kinetic_energy, dtype=float), np.zeros(t.size), np.zeros(t.size),
               max(releases) if releases else math.nan,
               float(res.time) if res.status == _core.SolveStatus.SETTLED else math.nan, onsets)
