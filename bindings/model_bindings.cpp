@@ -188,6 +188,22 @@ void bind_model(py::module_& m) {
           py::arg("name"), py::arg("joint"), py::arg("stiffness"), py::arg("rest") = 0.0, py::arg("damping") = 0.0,
           "Spring-damper on a joint coordinate: torsional on a revolute (N m/rad), linear on a prismatic (N/m).")
       .def(
+          "add_profile_spring",
+          [](ModelSpec& s, const std::string& name, const std::string& joint, const std::vector<double>& coordinate,
+             const std::vector<double>& force, double c) {
+            ForceSpec f;
+            f.name = name;
+            f.type = ForceType::JointSpringDamper;
+            f.joint = joint;
+            f.profile_coordinate = coordinate;
+            f.profile_force = force;
+            f.damping = c;
+            s.forces.push_back(f);
+          },
+          py::arg("name"), py::arg("joint"), py::arg("coordinate"), py::arg("force"), py::arg("damping") = 0.0,
+          "Spring-damper on a joint coordinate with a measured characteristic: the resisting force (N m or N) "
+          "at the coordinates (rad or m, increasing), interpolated by PCHIP (SpringCurve).")
+      .def(
           "add_linear_spring",
           [](ModelSpec& s, const std::string& name, const std::string& a, const std::string& b, double k, double rest,
              double c) {
@@ -497,6 +513,7 @@ void bind_model(py::module_& m) {
              d["rest"] = f.spec.rest;
              d["damping"] = f.spec.damping;
              d["release_time"] = f.spec.release_time;
+             if (!f.curve.empty()) d["curve"] = f.curve;  // a profile spring's fitted characteristic
              if (f.type == ForceType::Cable) {
                std::vector<std::string> path;
                for (const auto& p : f.spec.path) path.push_back(p.body + "/" + p.point);

@@ -100,7 +100,8 @@ void for_each_energy_term(const Model& m, double t, const VecRef& q, Visitor&& v
       }
       continue;
     }
-    if ((f.type == ForceType::JointSpringDamper || f.type == ForceType::LinearSpringDamper) && f.spec.stiffness == 0.0)
+    if ((f.type == ForceType::JointSpringDamper || f.type == ForceType::LinearSpringDamper) && f.spec.stiffness == 0.0 &&
+        f.curve.empty())
       continue;
     if (f.type == ForceType::Load && f.spec.load_axes != LoadAxes::World) continue;  // no potential
     const Joint* joint = f.joint >= 0 ? &m.joints()[f.joint] : nullptr;

@@ -203,6 +203,18 @@ void attach_to_joint(const ForceSpec& f, const std::string& what, const std::vec
   r.body_b = j.body_b;
 }
 
+// A joint spring's measured characteristic, fitted once here; it replaces stiffness and rest.
+void attach_profile(const ForceSpec& f, const std::string& what, Force& r) {
+  if (f.profile_coordinate.empty() && f.profile_force.empty()) return;
+  if (f.stiffness != 0.0 || f.rest != 0.0)
+    fail(what, "a profile replaces stiffness and rest: give one or the other");
+  try {
+    r.curve = SpringCurve::fit(f.profile_coordinate, f.profile_force);
+  } catch (const std::invalid_argument& e) {
+    fail(what, std::string("profile: ") + e.what());
+  }
+}
+
 // A linear spring-damper or point actuator acts between two points of different bodies.
 void attach_between_points(const ForceSpec& f, const std::string& what, const std::vector<Body>& bodies,
                            const std::vector<Point>& points, Force& r) {
@@ -269,6 +281,9 @@ Force build_force(const ForceSpec& f, const std::vector<Body>& bodies, const std
   require_force_fields_finite(f, what);
   switch (f.type) {
     case ForceType::JointSpringDamper:
+      attach_to_joint(f, what, joints, r);
+      attach_profile(f, what, r);
+      break;
     case ForceType::JointHold:
       attach_to_joint(f, what, joints, r);
       break;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "orthograsp/model_spec.hpp"
+#include "orthograsp/spring_curve.hpp"
 
 namespace orthograsp {
 
@@ -64,6 +65,7 @@ struct Force {
   // or every segment of a cable.
   std::vector<std::pair<int, int>> body_pairs;
   ForceSpec spec;  // physical constants (stiffness, damping, pressure, ...)
+  SpringCurve curve;  // JointSpringDamper with a profile: its fitted characteristic (else empty)
 };
 
 struct Shape {

@@ -109,6 +109,12 @@ struct ForceSpec {
   // by load_factor(t) (dimensionless; constant 1 unless a dynamic profile is given).
   LoadAxes load_axes = LoadAxes::World;
   TimeProfile load_factor{TimeProfile::Kind::Constant, 1.0, 1.0};
+  // JointSpringDamper with a measured characteristic instead of stiffness and rest: the
+  // resisting generalized force profile_force[i] (N m or N; positive resists an increase
+  // of the coordinate) at the joint coordinate profile_coordinate[i] (rad or m, strictly
+  // increasing, >= 2 points), interpolated as a SpringCurve (spring_curve.hpp). Empty: linear.
+  std::vector<double> profile_coordinate;
+  std::vector<double> profile_force;
 };
 
 enum class ShapeType { Circle, Segment };

@@ -14,6 +14,7 @@
 #include "detail/contact_geometry.hpp"
 #include "detail/joint_residuals.hpp"
 #include "detail/load_force.hpp"
+#include "detail/spring_curve.hpp"
 #include "orthograsp/model.hpp"
 
 namespace orthograsp::detail {
@@ -84,6 +85,7 @@ S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
   const ForceSpec& p = f.spec;
   switch (f.type) {
     case ForceType::JointSpringDamper: {
+      if (!f.curve.empty()) return spring_curve_energy(f.curve, joint_coordinate(*joint, x));
       if (p.stiffness == 0.0) return S(0.0);
       const S e = joint_coordinate(*joint, x) - p.rest;
       return 0.5 * p.stiffness * e * e;
