@@ -344,10 +344,12 @@ def test_object_must_be_free(tmp_path):
     load_error(p, f"roles.object", "must be a free body", "joint 'pin'")
 
 
-def test_start_joint_must_be_revolute(tmp_path):
+def test_a_start_joint_may_be_prismatic(tmp_path):
+    """The cylinder's stroke instead of the thumb tip's angle: an independent coordinate of
+    the equilibrium check in N (tests/python/test_slide_start_joint.py solves one)."""
     p = edited(tmp_path, "start", joints="{ mcp = 15, pip = 20, dip = 10, tmcp = 0, cylinder = 80 }",
                guess="{ C = 0, P2 = -70, H = 0, P1 = 0, Q = 0, tip = 50 }")
-    load_error(p, "start.joints.cylinder", "must be revolute")
+    assert "cylinder" in load_concept(p).resolve("static").start.joints
 
 
 def test_overrides_are_validated_for_both_kinds():

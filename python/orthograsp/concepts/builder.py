@@ -49,6 +49,11 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
                             stop_stiffness=ks, stop_damping=cs)
     for sp in rc.springs.values():
         j = rc.joints[sp.joint]
+        if sp.profile_coordinate:  # a measured or tabulated characteristic (concepts/spring_profiles.py)
+            coordinate, force = j.profile_to_kernel(sp.profile_coordinate, sp.profile_force)
+            s.add_profile_spring(f"{SPRING_PREFIX}{sp.name}", sp.joint, coordinate, force,
+                                 damping=sp.damping if dyn else 0.0)
+            continue
         s.add_joint_spring(f"{SPRING_PREFIX}{sp.name}", sp.joint, sp.stiffness, rest=j.to_kernel(sp.rest),
                            damping=sp.damping if dyn else 0.0)
     for a in rc.actuators.values():

@@ -102,7 +102,7 @@ class Concept:
                 raise r.error(path, f"unknown point '{ref}' (write 'body/point'; known: {', '.join(sorted(point_refs))})")
 
         joints = read("joints", (units,), lambda: read_joints(r, d.get("joints"), bodies, check_point))
-        springs = read("springs", (units,), lambda: read_springs(r, d.get("springs", {}), joints))
+        springs = read("springs", (units, joints), lambda: read_springs(r, d.get("springs", {}), joints))
         actuators = read("actuators", (units,),
                          lambda: read_actuators(r, d.get("actuators", {}), check_point))
         shapes = read("shapes", (units,), lambda: read_shapes(r, d.get("shapes"), bodies))

@@ -19,12 +19,18 @@ from .multistart_modes import MULTISTART_MODE_NAMES
 from .units import CONTACT_STIFFNESS, DIMENSIONLESS, OPTIONAL_UNITS, UNITS
 
 __all__ = ["Field", "Section", "SECTIONS", "TOP_LEVEL", "TOP_REQUIRED", "REMOVED", "check_removed", "section", "JOINT_UNITS",
-           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES"]
+           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES", "PROFILE_KEYS", "EXPRESSION_FIELD"]
 
 BODY_ROLES = ("hand", "orthosis", "object", "ground")
 LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
 PROFILES = ("constant", "linear", "smooth")
 LOAD_AXES = ("world", "body")
+
+# A spring's profile by joint type: its (coordinate key, unit kind), (force key, unit kind);
+# and the field of a spring's expression (concepts/spring_profiles.py).
+PROFILE_KEYS = {"revolute": (("angle", "angle"), ("torque", "moment")),
+                "prismatic": (("position", "length"), ("force", "force"))}
+EXPRESSION_FIELD = {"revolute": "torque", "prismatic": "force"}
 
 # A unit that depends on the joint a field belongs to: (revolute joint's, prismatic joint's).
 JointUnit = Tuple[str, str]
@@ -142,9 +148,19 @@ SECTIONS: Tuple[Section, ...] = (
                                 "axis", "angle")}),
     Section("springs.<name>", (
         Field("joint", STRING, required=True),
-        Field("stiffness", NUMBER, JOINT_UNITS["stiffness"], minimum=0, required=True),
-        Field("rest", NUMBER, JOINT_UNITS["coordinate"], default=0.0),
-        Field("damping", NUMBER, JOINT_UNITS["damping"], minimum=0, default=0.0))),
+        Field("stiffness", NUMBER, JOINT_UNITS["stiffness"], minimum=0,
+              doc="a linear spring; or give profile, or torque / force"),
+        Field("rest", NUMBER, JOINT_UNITS["coordinate"], default=0.0, doc="a linear spring's"),
+        Field("damping", NUMBER, JOINT_UNITS["damping"], minimum=0, default=0.0),
+        Field("profile", TABLE, doc="revolute: { angle = [...], torque = [...] } (angle, moment units); "
+                                    "prismatic: { position = [...], force = [...] } (length, force units): the "
+                                    "resisting torque or force at increasing coordinates, interpolated by PCHIP"),
+        Field("torque", STRING, doc="revolute: the resisting torque (moment unit), an expression of q (the joint's "
+                                    "coordinate, angle unit) and the parameters"),
+        Field("force", STRING, doc="prismatic: the resisting force (force unit), an expression of q (length unit)"),
+        Field("range", NUMBERS, JOINT_UNITS["coordinate"], doc="[lo, hi] an expression is tabulated over "
+                                                               "(+10 % each side); default: the joint's limits")),
+        doc="a joint's spring-damper: linear (stiffness, rest), a measured profile, or an expression"),
     Section("actuators.<name>", (
         Field("a", POINT, required=True), Field("b", POINT, required=True),
         Field("bore", NUMBER, "length", minimum=0, exclusive_minimum=True, doc="or area"),

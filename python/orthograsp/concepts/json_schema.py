@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any, Dict, Optional
 
-from .fields import (INTEGER, LIST, NUMBER, NUMBER_OR_VEC2, NUMBERS, POINT, SECTIONS, STRING, STRINGS, TABLE,
-                     TOP_LEVEL, TOP_REQUIRED, VEC2, Field, Section, section)
+from .fields import (INTEGER, LIST, NUMBER, NUMBER_OR_VEC2, NUMBERS, POINT, PROFILE_KEYS, SECTIONS, STRING, STRINGS,
+                     TABLE, TOP_LEVEL, TOP_REQUIRED, VEC2, Field, Section, section)
 from .units import DIMENSIONLESS, UNITS
 
 __all__ = ["concept_json_schema", "SCHEMA_ID"]
@@ -51,6 +51,9 @@ _FREE_TABLES: Dict[str, Dict[str, Any]] = {
                                                                  "items": {"type": "number"}}},
     "design.groups": {"type": "object", "additionalProperties": {"type": "array", "items": {"type": "string"}}},
     "rom.tips": {"type": "object", "additionalProperties": {"type": "string"}},
+    "springs.<name>.profile": {"type": "object", "additionalProperties": False, "minProperties": 2, "maxProperties": 2,
+                               "properties": {k: {"type": "array", "minItems": 2, "items": dict(_NUMBER)}
+                                              for pair in PROFILE_KEYS.values() for k, _ in pair}},
     "rom.transmission": {"type": "object", "additionalProperties": {"type": "array", "minItems": 3, "maxItems": 3,
                                                                      "items": {"type": "string"}}},
 }

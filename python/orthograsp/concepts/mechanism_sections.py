@@ -9,10 +9,11 @@ import re
 from typing import Any, Dict
 
 from . import limits
-from .field_reading import read_field, read_fields
+from .field_reading import read_field, read_fields, unit_of
 from .fields import section
 from .joint_stops import joint_stop
 from .reader import FieldReader
+from .spring_profiles import read_spring_table
 from .resolved import RActuator, RBody, RContact, RHold, RInequality, RJoint, RShape, RSpring
 
 __all__ = ["read_bodies", "read_joints", "read_springs", "read_actuators", "read_shapes", "read_contacts",
@@ -108,9 +109,32 @@ def read_springs(r, table, joints) -> Dict[str, RSpring]:
         joint = r.string(st, "joint", path)
         if joint not in joints:
             raise r.error(f"{path}.joint", f"unknown joint '{joint}'")
-        v = read_fields(r, st, path, _SPRING, revolute=joints[joint].type == "revolute")
-        out[name] = RSpring(name, joint, v["stiffness"], v["rest"], v["damping"])
+        j = joints[joint]
+        v = read_fields(r, st, path, _SPRING, revolute=j.type == "revolute",
+                        skip=("stiffness", "profile", "torque", "force", "range"))
+        table = read_spring_table(r, st, path, j, _spring_range(r, st, path, j))
+        if table is None:  # linear: as it always was
+            stiffness = read_field(r, st, path, _SPRING.field("stiffness"), revolute=j.type == "revolute")
+            out[name] = RSpring(name, joint, stiffness, v["rest"], v["damping"])
+        else:
+            out[name] = RSpring(name, joint, 0.0, 0.0, v["damping"], table.coordinate, table.force,
+                                table.tabulation_error)
     return out
+
+
+def _spring_range(r, st, path, joint):
+    """The `range` an expression is tabulated over, in SI (None: absent)."""
+    if "range" not in st:
+        return None
+    value, p = st["range"], f"{path}.range"
+    kind = unit_of(_SPRING.field("range"), joint.type == "revolute")
+    if not isinstance(value, list) or len(value) != 2:
+        raise r.error(p, "expected [lo, hi]")
+    lo, hi = (r.bounded(f"{p}[{i}]", r.finite(f"{p}[{i}]", lambda: r.raw_number(x, f"{p}[{i}]") * r.units.factor(kind)),
+                        kind) for i, x in enumerate(value))
+    if not lo < hi:
+        raise r.error(p, f"lo {value[0]!r} is not below hi {value[1]!r}")
+    return lo, hi
 
 
 def read_actuators(r, table, check_point) -> Dict[str, RActuator]:

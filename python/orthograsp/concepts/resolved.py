@@ -49,6 +49,14 @@ class RJoint:
     def from_kernel(self, coordinate: float) -> float:
         return self.sign * coordinate - self.zero
 
+    def profile_to_kernel(self, coordinate, force) -> Tuple[list, list]:
+        """A spring characteristic (reported coordinates, resisting force) in the kernel's
+        coordinate: V is the same, so the force turns with the sign (dV/ds = sign dV/dr),
+        and a sign of -1 reverses the order to keep the coordinates increasing."""
+        s = [self.to_kernel(float(x)) for x in coordinate]
+        f = [self.sign * float(y) for y in force]
+        return (s, f) if self.sign > 0 else (s[::-1], f[::-1])
+
     def kernel_limits(self) -> Tuple[float, float]:
         lo, hi = self.to_kernel(self.lower), self.to_kernel(self.upper)
         return (lo, hi) if lo <= hi else (hi, lo)
@@ -58,9 +66,14 @@ class RJoint:
 class RSpring:
     name: str
     joint: str
-    stiffness: float
+    stiffness: float  # 0 with a profile
     rest: float  # reported convention
     damping: float
+    # a profile or a tabulated expression (concepts/spring_profiles.py): the resisting force
+    # at increasing coordinates, SI, reported convention; empty for a linear spring
+    profile_coordinate: Tuple[float, ...] = ()
+    profile_force: Tuple[float, ...] = ()
+    tabulation_error: float = 0.0  # an expression's measured interpolation error (N m or N)
 
 
 @dataclass

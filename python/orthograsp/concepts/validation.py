@@ -64,17 +64,12 @@ def _joints_of(rc: Resolved, body: str) -> List[str]:
 
 
 def _check_roles(rc: Resolved) -> None:
-    """The object is free and the start joints are revolute (the role types are checked
-    by the [roles] reader)."""
+    """The object is free (the role types are checked by the [roles] reader; the start
+    joints, revolute or prismatic, are the equilibrium check's independent coordinates)."""
     obj = rc.roles.object
     joined = _joints_of(rc, obj)
     if joined:
         raise _error(rc, "roles.object", f"the object '{obj}' must be a free body, but joint '{joined[0]}' connects it")
-    for name in rc.start.joints:
-        if rc.joints[name].type != "revolute":
-            raise _error(rc, f"start.joints.{name}", f"joint '{name}' is prismatic: the prescribed start joints "
-                                                      "are the equilibrium check's independent coordinates, "
-                                                      "which must be revolute")
 
 
 # the kernel's element kinds (as its messages name them) -> the concept's sections

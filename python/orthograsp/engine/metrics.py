@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import _core
 from ..concepts import ConceptError
+from ..concepts.builder import SPRING_PREFIX
 from .options import STATIC_TIME
 
 __all__ = ["ContactData", "GraspMetrics", "TORQUE_RATIO_UNDEFINED", "hold_forces", "moment_about", "torque_ratio", "contact_data",
@@ -255,11 +256,15 @@ def virtual_displacements(rc, model, q: np.ndarray, independent: Sequence[str]) 
             row[model.coordinate_index(body) + {"x": 0, "y": 1, "phi": 2}[comp]] = 1.0
         else:
             info = model.joint_info(name)
-            if info["type"] != "revolute":
-                raise ValueError(f"independent joint '{name}' must be revolute")
-            for body, s in ((info["body_b"], 1.0), (info["body_a"], -1.0)):
-                if body != "ground":
-                    row[model.coordinate_index(body) + 2] += s
+            if info["type"] == "revolute":  # phi_B - phi_A
+                for body, s in ((info["body_b"], 1.0), (info["body_a"], -1.0)):
+                    if body != "ground":
+                        row[model.coordinate_index(body) + 2] += s
+            elif info["type"] == "prismatic":  # the slide's gradient at q (its rates are linear in dq)
+                k = model.joint_index(name)
+                row = np.array([_core.joint_rates(model, q, e)[k] for e in np.eye(n)])
+            else:
+                raise ValueError(f"independent joint '{name}' must be revolute or prismatic")
         selectors.append(row)
     A = np.vstack(rows + [np.array(selectors)])
     if A.shape[0] != n or np.linalg.matrix_rank(A) < n:
@@ -361,6 +366,10 @@ def _named_works(rc, model, q, dq, t_eval, forces, reports, jc) -> Dict[str, Lis
     for s in rc.springs.values():
         j = rc.joints[s.joint]
         k = model.joint_index(s.joint)
+        if s.profile_coordinate:  # the kernel's fitted characteristic: its resisting force at the coordinate
+            curve = model.force_info(f"{SPRING_PREFIX}{s.name}")["curve"]
+            works["springs_J"].append(-curve.force(float(jc[k])) * dtheta[k])
+            continue
         works["springs_J"].append(-s.stiffness * (jc[k] - j.to_kernel(s.rest)) * dtheta[k])
     if rc.kind == "dynamic":  # stiff one-sided linear stops at joint limits (energy k (c - limit)^2 / 2)
         for j in rc.joints.values():
@@ -414,8 +423,12 @@ def _limit_reactions(model, q, names: Sequence[str], works: np.ndarray) -> Dict[
     return {name: mags[c] * cols[:, c] for c, (_, name, _) in enumerate(active)}
 
 
-def _is_rotation(coordinate: str) -> bool:
-    return "." not in coordinate or coordinate.endswith(".phi")
+def _is_rotation(rc, coordinate: str) -> bool:
+    """A body's phi or a revolute joint (J/rad), else a translation (J/m): a body's x, y, a slide."""
+    if "." in coordinate:
+        return coordinate.endswith(".phi")
+    joint = rc.joints.get(coordinate)
+    return joint is None or joint.type == "revolute"
 
 
 def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = STATIC_TIME,
@@ -452,11 +465,11 @@ def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = STATIC_
         row["residual_J"] = float(applied[i]) + row["limits_J"]
         vw[name] = row
         sizes[name] = sum(abs(x) for v in works.values() for x in v) + abs(row["other_J"])
-    floors = {kind: RELATIVE_FLOOR * max([s for n, s in sizes.items() if _is_rotation(n) == kind] + [1e-300])
+    floors = {kind: RELATIVE_FLOOR * max([s for n, s in sizes.items() if _is_rotation(rc, n) == kind] + [1e-300])
               for kind in (True, False)}
     worst, worst_name, worst_other = 0.0, "", 0.0
     for name, row in vw.items():
-        scale = max(sizes[name], floors[_is_rotation(name)])
+        scale = max(sizes[name], floors[_is_rotation(rc, name)])
         row["relative"] = abs(row["residual_J"]) / scale
         worst_other = max(worst_other, abs(row["other_J"]) / scale)
         if row["relative"] > worst or not worst_name:
