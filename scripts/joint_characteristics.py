@@ -5,7 +5,7 @@ prints the table (markdown) and draws docs/img/stiff_pip.png: the two torque-ang
 and the two static grasps.
 
 Usage: python scripts/joint_characteristics.py [--out docs/img/stiff_pip.png]
-       [--concept-out stiff_pip.toml] [--cases 67.5,60,75]   (from the repository root)
+       [--concept-out stiff_pip.toml] [--cases 60,67.5,75]   (from the repository root)
 """
 import argparse
 import math
@@ -24,8 +24,8 @@ from orthograsp.engine import evaluate  # noqa: E402
 from orthograsp.views.sheets import draw_state  # noqa: E402
 
 # the PIP spring's resisting torque (N*m) at flexion q (deg): the shipped linear spring
-# plus a steep rise beyond 60 degrees (8 times per radian)
-STIFF_PIP = "k_finger * radians(q - 20) + 0.01 * exp(8 * radians(q - 60))"
+# plus a steep rise beyond 60 degrees (e-fold every 4.8 degrees)
+STIFF_PIP = "k_finger * radians(q - 20) + 0.05 * exp(12 * radians(q - 60))"
 LINEAR_PIP = '[springs.pip]\njoint = "pip"\nstiffness = "k_finger"\nrest = 20\n'
 UNITS_END = 'contact_stiffness = "N/m^n"\n'
 
@@ -54,7 +54,7 @@ def main() -> None:
     root = Path(__file__).resolve().parents[1]
     ap.add_argument("--out", default=str(root / "docs" / "img" / "stiff_pip.png"))
     ap.add_argument("--concept-out", default="", help="also write the stiff-PIP concept file here")
-    ap.add_argument("--cases", default="67.5,60,75", help="object diameters D_obj_mm")
+    ap.add_argument("--cases", default="60,67.5,75", help="object diameters D_obj_mm")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(args.concept_out or Path(tmp) / "exemplary_stiff_pip.toml")

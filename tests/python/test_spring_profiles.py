@@ -10,7 +10,7 @@ import pytest
 
 from orthograsp import _core
 from orthograsp.concepts import ConceptError, build_model, load_concept
-from orthograsp.concepts.spring_profiles import TABULATION_TOLERANCE
+from orthograsp.concepts.spring_profiles import TABULATION_FLOOR, TABULATION_TOLERANCE
 from orthograsp.engine import evaluate
 
 PIP_LINEAR = '[springs.pip]\njoint = "pip"\nstiffness = "k_finger"\nrest = 20\n'
@@ -67,7 +67,7 @@ def test_a_linear_profile_on_a_reversed_joint_is_the_linear_spring(tmp_path):
 
 
 def test_an_expression_is_tabulated_within_its_tolerance(tmp_path):
-    expr = "k_finger * radians(q - 20) + 0.01 * exp(8 * radians(q - 60))"
+    expr = "k_finger * radians(q - 20) + 0.05 * exp(12 * radians(q - 60))"
     concept = load_concept(with_pip(tmp_path, f'torque = "{expr}"'))
     rc, model, _ = start_state(concept)
     spring = rc.springs["pip"]
@@ -78,12 +78,12 @@ def test_an_expression_is_tabulated_within_its_tolerance(tmp_path):
     j = rc.joints["pip"]
     rng = np.random.default_rng(3)
     q_deg = rng.uniform(-16.5, 121.5, 2000)  # reported angles over the whole table
-    exact = 0.07 * np.radians(q_deg - 20) + 0.01 * np.exp(8 * np.radians(q_deg - 60))
+    exact = 0.07 * np.radians(q_deg - 20) + 0.05 * np.exp(12 * np.radians(q_deg - 60))
     # the kernel's curve is in its own coordinate: s = sign (q + zero), force sign * torque
     kernel = np.array([j.sign * curve.force(j.to_kernel(math.radians(a))) for a in q_deg])
-    scale = np.max(np.abs(spring.profile_force))
-    assert np.max(np.abs(kernel - exact)) <= TABULATION_TOLERANCE * scale
-    assert 0.0 < spring.tabulation_error <= TABULATION_TOLERANCE * scale
+    floor = TABULATION_FLOOR * np.max(np.abs(spring.profile_force))
+    assert np.max(np.abs(kernel - exact) / np.maximum(np.abs(exact), floor)) <= TABULATION_TOLERANCE
+    assert 0.0 < spring.tabulation_error <= TABULATION_TOLERANCE * np.max(np.abs(spring.profile_force))
 
 
 @pytest.mark.parametrize("body, field, needle", [
@@ -142,3 +142,17 @@ def test_a_profile_spring_is_in_the_virtual_work_breakdown(tmp_path):
     assert result.checks.passed()
     assert result.checks.gradient_consistency < 1e-9
     assert result.checks.virtual_work["pip"]["springs_J"] != 0.0
+
+
+def test_sensitivities_see_a_parameter_through_the_expression(tmp_path):
+    """k_finger enters the tabulated PIP torque: the forward-mode tangents carry it through
+    every knot, and agree with central differences of re-solved designs."""
+    import orthograsp as og
+
+    expr = "k_finger * radians(q - 20) + 0.05 * exp(12 * radians(q - 60))"
+    p = with_pip(tmp_path, f'torque = "{expr}"')
+    df = og.sensitivities(load_concept(p), ["k_finger"])
+    assert df.attrs["valid"], df.attrs["reason"]
+    h = 1e-4
+    f = [evaluate(load_concept(p, {"k_finger": 0.07 + s * h}), "static").metrics.F_hold_N for s in (-1, 1)]
+    assert df.loc["F_hold_N", "k_finger"] == pytest.approx((f[1] - f[0]) / (2 * h), rel=1e-4)

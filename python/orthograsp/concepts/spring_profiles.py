@@ -3,8 +3,9 @@ expression of the joint's coordinate (`torque` on a revolute joint, `force` on a
 one), read into one table of (coordinate, resisting torque or force) in SI and the joint's
 reported convention. The kernel interpolates the table by PCHIP (cpp/include/orthograsp/
 spring_curve.hpp); an expression is tabulated densely enough that the interpolant is
-within TABULATION_TOLERANCE of it at the quarter points of every interval (measured, not
-assumed), over its range plus TABULATION_MARGIN each side (docs/joint_characteristics.md).
+within TABULATION_TOLERANCE of it, relative, at the quarter points of every interval
+(measured, not assumed), over its range plus TABULATION_MARGIN each side
+(docs/joint_characteristics.md).
 """
 from __future__ import annotations
 
@@ -18,12 +19,14 @@ from .expressions import ExpressionError, evaluate
 from .fields import EXPRESSION_FIELD, PROFILE_KEYS
 
 __all__ = ["SpringTable", "read_spring_table", "EXPRESSION_COORDINATE",
-           "TABULATION_TOLERANCE", "TABULATION_MARGIN", "TABULATION_POINTS"]
+           "TABULATION_TOLERANCE", "TABULATION_FLOOR", "TABULATION_MARGIN", "TABULATION_POINTS"]
 
 EXPRESSION_COORDINATE = "q"  # the joint's reported coordinate inside the expression, in the file's unit
-# The tabulated interpolant's largest error at the check points, relative to the largest
-# |torque| on the table; the table doubles from the first count until it is met.
+# The tabulated interpolant's error at each check point, relative to the torque there (or
+# to TABULATION_FLOOR of the table's largest |torque|, where the torque is smaller: near a
+# zero crossing); the table doubles from the first count until every check point meets it.
 TABULATION_TOLERANCE = 1e-6
+TABULATION_FLOOR = 1e-3
 TABULATION_MARGIN = 0.1  # of the range's span, tabulated beyond each end
 TABULATION_POINTS = (33, 4097)  # the first and the largest number of knots
 
@@ -139,12 +142,13 @@ def _tabulate(r: Any, text: Any, path: str, joint: Any, range_si: Optional[Tuple
         checks = [x + (b - a) / (n - 1) * f for x in xs[:-1] for f in (0.25, 0.5, 0.75)]
         exact = [float(at(x)) for x in checks]
         curve = _core.SpringCurve(xs, [float(y) for y in ys])
-        error = max(abs(u - v) for u, v in zip(curve.force(checks), exact))
-        scale = max(abs(float(y)) for y in ys)
-        if error <= TABULATION_TOLERANCE * scale:
-            return SpringTable(tuple(xs), tuple(ys), error)
+        floor = TABULATION_FLOOR * max(abs(float(y)) for y in ys)
+        errors = [abs(u - v) for u, v in zip(curve.force(checks), exact)]
+        relative = max(e / max(abs(v), floor) if e else 0.0 for e, v in zip(errors, exact))
+        if relative <= TABULATION_TOLERANCE:
+            return SpringTable(tuple(xs), tuple(ys), max(errors))
         if n >= n_max:
             raise r.error(path, f"the expression varies too fast to tabulate: {n} points over "
                                 f"[{a / x_unit:g}, {b / x_unit:g}] still leave an interpolation error of "
-                                f"{error / scale:.2g} of its largest value (at most {TABULATION_TOLERANCE:g})")
+                                f"{relative:.2g} of the torque (at most {TABULATION_TOLERANCE:g})")
         n = 2 * n - 1
