@@ -9,6 +9,7 @@ within TABULATION_TOLERANCE of it, relative, at the quarter points of every inte
 """
 from __future__ import annotations
 
+import ast
 import math
 from collections import ChainMap
 from dataclasses import dataclass
@@ -122,8 +123,10 @@ def _tabulate(r: Any, text: Any, path: str, joint: Any, range_si: Optional[Tuple
     margin = TABULATION_MARGIN * (hi - lo)
     a, b = lo - margin, hi + margin
 
+    env: dict = {}
+
     def at(x_si: float) -> float:
-        env = ChainMap({EXPRESSION_COORDINATE: x_si / x_unit}, r.variables)
+        env[EXPRESSION_COORDINATE] = x_si / x_unit
         try:
             y = evaluate(text, env)
         except ExpressionError as exc:
@@ -133,14 +136,32 @@ def _tabulate(r: Any, text: Any, path: str, joint: Any, range_si: Optional[Tuple
             raise r.error(path, f"{problem} at {EXPRESSION_COORDINATE} = {x_si / x_unit:g}")
         return y * y_unit
 
+    try:  # the first evaluation reports a text that does not parse, or an unknown name
+        evaluate(text, ChainMap({EXPRESSION_COORDINATE: a / x_unit}, r.variables))
+    except ExpressionError as exc:
+        raise r.error(path, f"{exc} (at {EXPRESSION_COORDINATE} = {a / x_unit:g})") from None
+    env.update(_named_variables(text, r.variables))
+
     from .. import _core  # the kernel's interpolant, to measure its error
 
+    # Knots and check points on one fine grid (index k of `fine`): a point evaluated on one
+    # pass is looked up on the next (a pass's knots are the last one's knots and midpoints).
     n, n_max = TABULATION_POINTS
+    fine = 4 * (n_max - 1)
+    seen: dict = {}
+
+    def value(k: int):
+        if k not in seen:
+            seen[k] = at(a + (b - a) * k / fine)
+        return seen[k]
+
     while True:
-        xs = [a + (b - a) * i / (n - 1) for i in range(n)]
-        ys = [at(x) for x in xs]
-        checks = [x + (b - a) / (n - 1) * f for x in xs[:-1] for f in (0.25, 0.5, 0.75)]
-        exact = [float(at(x)) for x in checks]
+        step = fine // (n - 1)
+        xs = [a + (b - a) * (i * step) / fine for i in range(n)]
+        ys = [value(i * step) for i in range(n)]
+        ks = [i * step + j * step // 4 for i in range(n - 1) for j in (1, 2, 3)]
+        checks = [a + (b - a) * k / fine for k in ks]
+        exact = [float(value(k)) for k in ks]
         curve = _core.SpringCurve(xs, [float(y) for y in ys])
         floor = TABULATION_FLOOR * max(abs(float(y)) for y in ys)
         errors = [abs(u - v) for u, v in zip(curve.force(checks), exact)]
@@ -152,3 +173,10 @@ def _tabulate(r: Any, text: Any, path: str, joint: Any, range_si: Optional[Tuple
                                 f"[{a / x_unit:g}, {b / x_unit:g}] still leave an interpolation error of "
                                 f"{relative:.2g} of the torque (at most {TABULATION_TOLERANCE:g})")
         n = 2 * n - 1
+
+
+def _named_variables(text: str, variables: Mapping[str, Any]) -> dict:
+    """The variables an expression (already parsed once by evaluate) names, looked up
+    through `variables` so that a section cache records the reads."""
+    names = {n.id for n in ast.walk(ast.parse(text.strip(), mode="eval")) if isinstance(n, ast.Name)}
+    return {n: variables[n] for n in sorted(names) if n != EXPRESSION_COORDINATE and n in variables}
