@@ -106,6 +106,7 @@ def test_an_expression_is_tabulated_within_its_tolerance(tmp_path):
     ('force = "q"', "springs.pip.force", "gives 'torque', not 'force'"),
     ('rest = 5\ntorque = "q"', "springs.pip.rest", "linear spring's"),
     ('torque = "q"\nrange = [10, 0]', "springs.pip.range", "not below"),
+    ('torque = "q"\nrange = [0, "inf"]', "springs.pip.range[1]", "must be finite"),
     ('stiffness = 0.1\nrange = [0, 10]', "springs.pip.range", "only an expression"),
     ('', "springs.pip.stiffness", "give stiffness, profile or torque"),
 ])

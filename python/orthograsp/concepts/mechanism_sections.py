@@ -130,8 +130,13 @@ def _spring_range(r, st, path, joint):
     kind = unit_of(_SPRING.field("range"), joint.type == "revolute")
     if not isinstance(value, list) or len(value) != 2:
         raise r.error(p, "expected [lo, hi]")
-    lo, hi = (r.bounded(f"{p}[{i}]", r.finite(f"{p}[{i}]", lambda: r.raw_number(x, f"{p}[{i}]") * r.units.factor(kind)),
-                        kind) for i, x in enumerate(value))
+    ends = []
+    for i, x in enumerate(value):
+        end = r.raw_number(x, f"{p}[{i}]")
+        if not math.isfinite(end):
+            raise r.error(f"{p}[{i}]", f"must be finite, got {end}")
+        ends.append(r.bounded(f"{p}[{i}]", end * r.units.factor(kind), kind))
+    lo, hi = ends
     if not lo < hi:
         raise r.error(p, f"lo {value[0]!r} is not below hi {value[1]!r}")
     return lo, hi
