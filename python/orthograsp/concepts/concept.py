@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, Mapping, Optional, Sequence
 
 from . import limits
+from .beams import read_beams
 from .cables import read_cables
 from .loads import read_gravity, read_loads
 from .errors import ConceptError
@@ -95,6 +96,11 @@ class Concept:
         r = FieldReader(src, units, seen)
 
         bodies = read("bodies", (units, d.get("bodies")), lambda: read_bodies(r, d.get("bodies")))
+        beams = None
+        if "beams" in d:  # [beams.<name>]: links, joints and springs of concepts/beams.py
+            file_bodies = bodies
+            beams = read("beams", (units, file_bodies), lambda: read_beams(r, d.get("beams"), file_bodies))
+            bodies = beams.bodies
         point_refs = {f"{b.name}/{p}" for b in bodies.values() for p in b.points}
 
         def check_point(ref: str, path: str) -> None:
@@ -102,7 +108,15 @@ class Concept:
                 raise r.error(path, f"unknown point '{ref}' (write 'body/point'; known: {', '.join(sorted(point_refs))})")
 
         joints = read("joints", (units,), lambda: read_joints(r, d.get("joints"), bodies, check_point))
+        if beams is not None:
+            file_joints = joints
+            joints = read("beam_joints", (file_joints, beams),
+                          lambda: beams.merged(r, "joints", file_joints, beams.joints))
         springs = read("springs", (units,), lambda: read_springs(r, d.get("springs", {}), joints))
+        if beams is not None:
+            file_springs = springs
+            springs = read("beam_springs", (file_springs, beams),
+                           lambda: beams.merged(r, "springs", file_springs, beams.springs))
         actuators = read("actuators", (units,),
                          lambda: read_actuators(r, d.get("actuators", {}), check_point))
         shapes = read("shapes", (units,), lambda: read_shapes(r, d.get("shapes"), bodies))
@@ -115,6 +129,9 @@ class Concept:
             holds = {}  # read to validate only
         start = read("start", (units,), lambda: read_start(
             r, d.get("start"), (d.get(kind) or {}).get("start") if kind == "dynamic" else None, joints))
+        if beams is not None:  # the beams' joints unloaded at the start
+            file_start = start
+            start = read("beam_start", (file_start, beams), lambda: beams.start(file_start))
         roles = read("roles", (units,),
                      lambda: read_roles(r, d.get("roles"), seen_params, bodies, joints, contacts, actuators))
         grasp = read("grasp", (units,),
@@ -126,6 +143,7 @@ class Concept:
         dynamic = read("dynamic", (units,), lambda: read_dynamic(r, d.get("dynamic")))
         rc = Resolved(self.name, src, kind, params, variables, bodies, joints, springs, actuators, shapes,
                       contacts, inequalities, holds, start, roles, grasp, static, dynamic, units)
+        rc.beams = beams.beams if beams is not None else {}
         rc.cables = read("cables", (units,),
                          lambda: read_cables(r, d.get("cables"), check_point))  # [cables.<name>]: concepts/cables.py
         rc.loads = read("loads", (units,),  # [loads.<name>]: concepts/loads.py

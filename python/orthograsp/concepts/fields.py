@@ -111,7 +111,8 @@ SECTIONS: Tuple[Section, ...] = (
                         Field("description", STRING))),
     Section("units", tuple(Field(kind, STRING, required=kind not in OPTIONAL_UNITS, choices=tuple(units),
                                  doc="only with [gravity]" if kind == "acceleration" else
-                                 "only with a load's moment" if kind == "moment" else "")
+                                 "only with a load's moment" if kind == "moment" else
+                                 "only with a beam's density" if kind == "density" else "")
                            for kind, units in UNITS.items())),
     Section("parameters", (), closed=False, doc="name = number"),
     Section("derived", (), closed=False, doc="name = number or expression"),
@@ -161,6 +162,23 @@ SECTIONS: Tuple[Section, ...] = (
         + _RAMP, doc="an external load; the dynamic profile ramps it from 0 to its value"),
     Section("gravity", (Field("vector", VEC2, "acceleration", required=True, doc="[gx, gy], world axes"),),
             doc="every body's weight at its centre of mass"),
+    Section("beams.<name>", (
+        Field("base", POINT, required=True, doc="body/point the beam is clamped at"),
+        Field("end", POINT, doc="body/point the end is pinned to (a closed loop); absent: a free end"),
+        Field("angle", NUMBER, "angle", default=0.0, doc="the unloaded beam's direction in the base body's axes"),
+        Field("length", NUMBER, "length", minimum=0, exclusive_minimum=True, required=True),
+        Field("E", NUMBER, "pressure", minimum=0, exclusive_minimum=True, required=True, doc="Young's modulus"),
+        Field("I", NUMBER, minimum=0, exclusive_minimum=True, doc="length^4; or width and thickness"),
+        Field("width", NUMBER, "length", minimum=0, exclusive_minimum=True, doc="rectangle: I = width thickness^3/12"),
+        Field("thickness", NUMBER, "length", minimum=0, exclusive_minimum=True, doc="in the plane of bending"),
+        Field("segments", INTEGER, minimum=1, maximum=limits.MAX_BEAM_SEGMENTS, default=1,
+              doc="1: Howell's 1R model; more: joints at the Gauss-Legendre points"),
+        Field("mass", NUMBER, "mass", minimum=0, exclusive_minimum=True, doc="the beam's; or density"),
+        Field("density", NUMBER, "density", minimum=0, exclusive_minimum=True,
+              doc="with width and thickness; absent, and no mass: 7850 kg/m^3 (spring steel)"),
+        Field("damping", NUMBER, "torsional_damping", minimum=0, default=0.0, doc="each joint's (dynamic model)"),
+        Field("role", STRING, choices=BODY_ROLES), Field("colour", STRING, doc="#rrggbb")),
+        doc="a slender beam as a pseudo-rigid-body chain of links, joints and springs (docs/compliant_members.md)"),
     Section("shapes.<name>", (
         Field("type", STRING, required=True, choices=("circle", "segment")),
         Field("body", STRING, required=True),
@@ -261,7 +279,7 @@ def section(path: str) -> Section:
     return _BY_PATH[path]
 
 
-TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "joints", "springs", "actuators", "shapes",
+TOP_LEVEL = ("concept", "units", "parameters", "derived", "bodies", "beams", "joints", "springs", "actuators", "shapes",
              "contact_law", "contacts", "inequalities", "holds", "start", "roles", "grasp", "static", "dynamic",
              "study", "cables", "interfaces", "rom", "loads", "gravity", "design")
 

@@ -28,7 +28,7 @@ from typing import Any, Callable
 __all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_TABLE_ENTRIES", "MAX_LIST_ITEMS", "MAX_STRING_LENGTH",
            "MAX_MAGNITUDE", "MAX_EXPRESSION_LENGTH", "MAX_EXPRESSION_OPERATIONS", "MAX_GRID_POINTS",
            "MAX_STARTS", "MAX_RETRIES", "MAX_CASES", "MAX_RESULT_BYTES", "MAX_JOBS", "MAX_SEED", "MAX_EVALUATIONS",
-           "MAX_SI", "MAX_CONTACT_EXPONENT", "si_magnitude_problem",
+           "MAX_SI", "MAX_CONTACT_EXPONENT", "MAX_BEAM_SEGMENTS", "si_magnitude_problem",
            "MAX_ROM_STATES", "MAX_FRAMES", "MAX_FPS", "MAX_FRAME_PIXELS", "MIN_FRAME_SIZE", "MAX_FORCE_SCALE",
            "whole_number", "bounded_number", "read_limited", "parse_toml", "check_structure", "magnitude_problem"]
 
@@ -63,7 +63,9 @@ MAX_SI = {
     "velocity": 1e3,               # m/s
     "energy": 1e12,                # J
     "contact_stiffness": 1e30,     # N/m^n
+    "density": 1e6,                # kg/m^3
 }
+MAX_BEAM_SEGMENTS = 100          # [beams.<name>] segments: links of one pseudo-rigid-body chain
 MAX_CONTACT_EXPONENT = 10.0       # n of a contact law: K_c delta^n stays finite for delta <= MAX_SI length
 
 # Numeric options of the commands (each flag also has its API argument; docs/limits.md)

@@ -226,6 +226,7 @@ class Resolved:
     loads: Dict[str, Any] = field(default_factory=dict)  # name -> loads.RLoad
     gravity: Optional[Tuple[float, float]] = None  # m/s^2, world axes; None: no gravity
     interfaces: Dict[str, Any] = field(default_factory=dict)  # name -> interfaces.Interface
+    beams: Dict[str, Any] = field(default_factory=dict)  # name -> beams.RBeam (its links are in bodies, ...)
     rom: RRom = field(default_factory=RRom)  # [rom]: what the range of motion reports
 
     def contact_group(self, group: str) -> List[str]:
