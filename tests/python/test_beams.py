@@ -276,3 +276,19 @@ def test_bad_beams_name_the_field(tmp_path, old, new, field, reason):
     with pytest.raises(ConceptError) as err:
         build(load_concept(cantilever(tmp_path, **{old: new})), "static")
     assert err.value.path == field and reason in err.value.reason, (err.value.path, err.value.reason)
+
+
+def test_a_design_point_moves_a_beam_bitwise_as_a_fresh_build():
+    """The leaf's length and the drive pressure moved: bitwise the fresh build; a change the
+    beam does not read reuses its section."""
+    from orthograsp.engine import DesignPoint
+
+    concept = load_concept(DATA / "leaf_finger.toml")
+    point = DesignPoint(concept, "static")
+    for values in ({"leaf_mm": 22.0}, {"drive_kPa": 180.0}, {"leaf_mm": 27.0, "drive_kPa": 210.0}, {}):
+        fresh = build(concept.with_overrides(values, validate=False), "static")
+        moved = point.built(values)
+        assert repr(moved.rc) == repr(fresh.rc) and moved.q0.tobytes() == fresh.q0.tobytes()
+    beams = point.built({"drive_kPa": 190.0}).rc.beams
+    assert point.built({"drive_kPa": 200.0}).rc.beams is beams  # the beam read nothing that changed
+    assert point.built({"leaf_mm": 26.0}).rc.beams is not beams

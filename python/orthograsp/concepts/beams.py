@@ -225,6 +225,11 @@ def _expand(r: Any, out: Beams, beam: RBeam, base_body: str, base_point: str, v:
     previous = f"{base_body}/{root}"
     for i, (body, l, k) in enumerate(zip(links, chain.lengths, chain.stiffnesses)):
         m = mass_per_length * l
+        r.bounded(f"beams.{name}.E", k, "torsional_stiffness")  # the joints' stiffness, from E I / L
+        r.bounded(f"beams.{name}.mass", m, "mass")
+        if not (m > 0 and m * l * l > 0):  # a link the kernel cannot move
+            raise r.error(f"beams.{name}.length", f"link '{body}' of {l:.3g} m and {m:.3g} kg has no inertia "
+                                                  "in double precision")
         out.bodies[body] = RBody(body, role=v["role"] or "", colour=v["colour"] or "", mass=m,
                                  inertia=m * l * l / 12.0, com=(0.5 * l, 0.0),
                                  points={"root": (0.0, 0.0), "tip": (l, 0.0)},
