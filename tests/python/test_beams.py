@@ -292,3 +292,41 @@ def test_a_design_point_moves_a_beam_bitwise_as_a_fresh_build():
     beams = point.built({"drive_kPa": 190.0}).rc.beams
     assert point.built({"drive_kPa": 200.0}).rc.beams is beams  # the beam read nothing that changed
     assert point.built({"leaf_mm": 26.0}).rc.beams is not beams
+
+
+def test_sensitivities_through_a_beam_match_reresolved_differences(tmp_path, monkeypatch):
+    """The forward-mode parameter partials (concepts/tangents.py) carry the beam's
+    derivatives: in the leaf's length, and in its clamp angle made a parameter, they match
+    the same computation with the concept re-resolved at each difference step (within
+    1e-5 relative plus 1e-6 of the metric's size)."""
+    import orthograsp.analyses.sensitivities as sens
+    from orthograsp.concepts import Concept
+    from orthograsp.engine import static_options
+
+    path = tmp_path / "leaf_finger.toml"
+    path.write_text((DATA / "leaf_finger.toml").read_text().replace("angle = -60 ", 'angle = "leaf_deg" ')
+                    .replace("leaf_mm = 25.0 ", "leaf_deg = -60.0\nleaf_mm = 25.0 "))
+    concept = load_concept(path)
+    res = evaluate(concept, "static")
+    assert res.success, res.reason
+    fixed = static_options(res.built).fixed_coordinates
+    names = ["leaf_mm", "leaf_deg"]
+    forward = sens.compute_sensitivities(concept, res.q, names, fixed_coordinates=fixed, built=res.built)
+
+    class Reresolved:  # the Linearised interface, each step a fresh resolve at p_j + step
+        def __init__(self, pair):
+            self.names = pair[1]
+            self.values = concept.effective_parameters("static")
+
+        def at(self, j, step):
+            return Concept(concept.name, concept.source, concept.data, concept.parameters,
+                           {self.names[j]: self.values[self.names[j]] + step}).resolve("static")
+
+    monkeypatch.setattr(sens, "resolved_with_tangents", lambda c, n: (c, n))
+    monkeypatch.setattr(sens, "Linearised", Reresolved)
+    again = sens.compute_sensitivities(concept, res.q, names, fixed_coordinates=fixed, built=res.built)
+    assert forward.valid and again.valid, (forward.reason, again.reason)
+    scale = np.array([max(abs(forward.metric_values[m]), 1.0) for m in forward.metrics])[:, None]
+    assert np.all(np.abs(forward.matrix - again.matrix) <= 1e-5 * np.abs(again.matrix) + 1e-6 * scale)
+    for j in range(len(names)):  # each parameter moves some metric: not a comparison of zeros
+        assert np.any(np.abs(again.matrix[:, j]) > 1e-3 * scale[:, 0])

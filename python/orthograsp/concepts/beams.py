@@ -43,7 +43,6 @@ the rest as for any loop.
 from __future__ import annotations
 
 import dataclasses
-import math
 import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
@@ -51,6 +50,7 @@ from typing import Any, Dict, List, Optional, Tuple
 from .field_reading import read_fields
 from .fields import section
 from .resolved import RBody, RJoint, RSpring, RStart
+from .tangents import TANGENT_FUNCTIONS
 
 __all__ = ["HOWELL_GAMMA", "HOWELL_K_THETA", "DEFAULT_DENSITY", "PrbmChain", "prbm_chain", "RBeam", "Beams",
            "read_beams"]
@@ -218,7 +218,8 @@ def _expand(r: Any, out: Beams, beam: RBeam, base_body: str, base_point: str, v:
     if root in base.points:
         raise r.error(f"beams.{name}", f"generates point '{base_body}/{root}', which the concept already has")
     bx, by = base.points[base_point]
-    c, s = math.cos(beam.angle), math.sin(beam.angle)
+    # the expressions' cos and sin: the angle's derivatives carried for the sensitivities (concepts/tangents.py)
+    c, s = TANGENT_FUNCTIONS["cos"](beam.angle), TANGENT_FUNCTIONS["sin"](beam.angle)
     out.bodies[base_body] = dataclasses.replace(base, points={**base.points,
                                                               root: (bx + chain.root * c, by + chain.root * s)})
     half = 0.5 * (v["thickness"] if v["thickness"] is not None else _DRAWN_THICKNESS * beam.length)
