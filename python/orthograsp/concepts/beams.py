@@ -118,7 +118,7 @@ class Beams:
     bodies: Dict[str, RBody]  # the concept's bodies (a base body with its new point copied) and the links
     joints: Dict[str, RJoint]  # generated
     springs: Dict[str, RSpring]  # generated
-    start_joints: Dict[str, float]  # joint -> 0 (unloaded), prescribed unless the file names the beam's joints
+    start_joints: Dict[str, float]  # joint -> 0 (unloaded): prescribed unless the file gives it a value
 
     def merged(self, r: Any, what: str, given: Dict[str, Any], generated: Dict[str, Any]) -> Dict[str, Any]:
         """`given` ([joints] or [springs] of the file) with the generated ones after them;
