@@ -77,19 +77,32 @@ void bind_kernel(py::module_& m) {
                 return actuator_force(md, md.force_index(name), t);
               },
               py::arg("model"), py::arg("name"), py::arg("t"),
-              "Force (N) with which point actuator `name` pushes its points apart at time t (its pressure "
-              "profile at t times its area; t = inf: the final value).");
+              "Force (N) with which point actuator or point force `name` pushes its points apart at time t (a "
+              "point actuator's pressure profile at t times its area; t = inf: the final value).");
+  def_checked(m, "actuator_torque",
+              [](const Model& md, const std::string& name, Time t) {
+                return actuator_torque(md, md.force_index(name), t);
+              },
+              py::arg("model"), py::arg("name"), py::arg("t"),
+              "Torque (N m) of joint torque `name` on its joint's kernel coordinate at time t (t = inf: final).");
+  def_checked(m, "constraint_time_derivative",
+              [](const Model& md, Time t) { return constraint_time_derivative(md, t); }, py::arg("model"),
+              py::arg("t"), "Phi_t at time t: -d position/dt on the drives' rows, 0 on the joints'.");
   def_checked(m, "constraint_residual",
-              [](const Model& md, const Vec& q) { return constraint_residual(md, require_coordinates(md, q, "q")); },
-              py::arg("model"), py::arg("q"), "Phi(q).");
+              [](const Model& md, const Vec& q, Time t) {
+                return constraint_residual(md, require_coordinates(md, q, "q"), t);
+              },
+              py::arg("model"), py::arg("q"), py::arg("t") = kStaticTime,
+              "Phi(q, t): the joints' rows, then the drives' (t = inf, the default: each drive's final value).");
   def_checked(m, "constraint_jacobian",
               [](const Model& md, const Vec& q) { return constraint_jacobian(md, require_coordinates(md, q, "q")); },
               py::arg("model"), py::arg("q"), "Phi_q(q), dense.");
   def_checked(m, "constraint_gamma",
-              [](const Model& md, const Vec& q, const Vec& v) {
-                return constraint_gamma(md, require_coordinates(md, q, "q"), require_coordinates(md, v, "v"));
+              [](const Model& md, const Vec& q, const Vec& v, Time t) {
+                return constraint_gamma(md, require_coordinates(md, q, "q"), require_coordinates(md, v, "v"), t);
               },
-              py::arg("model"), py::arg("q"), py::arg("v"), "gamma with Phi_q qddot = gamma.");
+              py::arg("model"), py::arg("q"), py::arg("v"), py::arg("t") = kStaticTime,
+              "gamma with Phi_q qddot = gamma (at time t for the drives' rows).");
   def_checked(m, "constraint_hessian_contraction",
               [](const Model& md, const Vec& q, const Vec& w) {
                 return constraint_hessian_contraction(md, require_coordinates(md, q, "q"),
@@ -167,25 +180,27 @@ void bind_kernel(py::module_& m) {
   def_checked<Gil::Release>(
       m, "assemble",
       [](const Model& md, const Vec& guess, const Names& joints, const Names& bodies, FiniteReal tolerance,
-         int max_iterations) {
+         int max_iterations, Time t) {
         require_coordinates(md, guess, "guess");
         if (!(tolerance > 0.0)) raise_value("argument 'tolerance'", "must be > 0");
         if (max_iterations < 0) raise_value("argument 'max_iterations'", "must be >= 0");
         AssemblyOptions o;
         o.tolerance = tolerance;
         o.max_iterations = max_iterations;
+        o.time = t;
         return assemble(md, guess, parse_prescriptions(md, joints, bodies), o).q;
       },
       py::arg("model"), py::arg("guess"), py::arg("joints") = Names{}, py::arg("bodies") = Names{},
-      py::arg("tolerance") = 1e-12, py::arg("max_iterations") = 100,
+      py::arg("tolerance") = 1e-12, py::arg("max_iterations") = 100, py::arg("t") = kStaticTime,
       "q with Phi(q) = 0 near guess; joints: {name: coordinate}, bodies: {'body.x|y|phi': value}. "
       "Raises AssemblyError when closure cannot be reached.");
   def_checked(m, "project_velocities",
-              [](const Model& md, const Vec& q, const Vec& v, const Names& joints, const Names& bodies) {
+              [](const Model& md, const Vec& q, const Vec& v, const Names& joints, const Names& bodies, Time t) {
                 return project_velocities(md, require_coordinates(md, q, "q"), require_coordinates(md, v, "v"),
-                                          parse_prescriptions(md, joints, bodies));
+                                          parse_prescriptions(md, joints, bodies), t);
               },
-              py::arg("model"), py::arg("q"), py::arg("v"), py::arg("joints") = Names{}, py::arg("bodies") = Names{});
+              py::arg("model"), py::arg("q"), py::arg("v"), py::arg("joints") = Names{}, py::arg("bodies") = Names{},
+              py::arg("t") = kStaticTime);
 }
 
 }  // namespace orthograsp_bindings

@@ -78,6 +78,8 @@ const char* force_type_name(ForceType t) {
     case ForceType::JointHold: return "joint_hold";
     case ForceType::Cable: return "cable";
     case ForceType::Load: return "load";
+    case ForceType::PointForce: return "point_force";
+    case ForceType::JointTorque: return "joint_torque";
   }
   return "?";
 }
@@ -221,6 +223,50 @@ void bind_model(py::module_& m) {
           py::arg("end_time") = 0.0,
           "Pressure (Pa) x area (m^2) pushing a and b apart; profile constant, linear or smooth (C1) ramp "
           "from start_value at start_time to pressure at end_time.")
+      .def(
+          "add_point_force",
+          [](ModelSpec& s, const std::string& name, const std::string& a, const std::string& b, double force,
+             const std::string& profile, double start_value, double start_time, double end_time) {
+            ForceSpec f;
+            f.name = name;
+            f.type = ForceType::PointForce;
+            f.a = parse_point(a);
+            f.b = parse_point(b);
+            f.drive = make_profile("force", profile, force, start_value, start_time, end_time);
+            s.forces.push_back(f);
+          },
+          py::arg("name"), py::arg("a"), py::arg("b"), py::arg("force"), py::arg("profile") = "constant",
+          py::arg("start_value") = 0.0, py::arg("start_time") = 0.0, py::arg("end_time") = 0.0,
+          "A force (N) pushing a and b apart (negative: pulling): V = -F(t) |b - a|. Profile as add_actuator's.")
+      .def(
+          "add_joint_torque",
+          [](ModelSpec& s, const std::string& name, const std::string& joint, double torque,
+             const std::string& profile, double start_value, double start_time, double end_time) {
+            ForceSpec f;
+            f.name = name;
+            f.type = ForceType::JointTorque;
+            f.joint = joint;
+            f.drive = make_profile("torque", profile, torque, start_value, start_time, end_time);
+            s.forces.push_back(f);
+          },
+          py::arg("name"), py::arg("joint"), py::arg("torque"), py::arg("profile") = "constant",
+          py::arg("start_value") = 0.0, py::arg("start_time") = 0.0, py::arg("end_time") = 0.0,
+          "A torque (N m) on a revolute joint's kernel coordinate, equal and opposite on its two bodies: "
+          "V = -T(t) q_joint. Profile as add_actuator's.")
+      .def(
+          "add_drive",
+          [](ModelSpec& s, const std::string& name, const std::string& joint, double position,
+             const std::string& profile, double start_value, double start_time, double end_time) {
+            DriveSpec d;
+            d.name = name;
+            d.joint = joint;
+            d.position = make_profile("position", profile, position, start_value, start_time, end_time);
+            s.drives.push_back(d);
+          },
+          py::arg("name"), py::arg("joint"), py::arg("position"), py::arg("profile") = "constant",
+          py::arg("start_value") = 0.0, py::arg("start_time") = 0.0, py::arg("end_time") = 0.0,
+          "A prescribed joint coordinate (rad or m, the kernel's): the constraint q_joint = position(t), one "
+          "more row of Phi after the joints'. Profile as add_actuator's; the static model holds the final value.")
       .def(
           "add_cable",
           [](ModelSpec& s, const std::string& name, const std::vector<std::string>& path, double tension,
@@ -542,6 +588,11 @@ void bind_model(py::module_& m) {
            py::arg("name"), "Shape geometry in its body's frame.")
       .def_property_readonly("shape_names", [](const Model& md) { return names_of(md.shapes()); })
       .def_property_readonly("switching_times", &Model::switching_times)
+      .def_property_readonly("drive_names", [](const Model& md) { return names_of(md.drives()); })
+      .def(
+          "drive_row",
+          [](const Model& md, const std::string& name) { return md.drives()[md.drive_index(name)].row; },
+          py::arg("name"), "The row of Phi (and of the multipliers) of drive `name`.")
       .def("__repr__", [](const Model& md) {
         return "<Model '" + md.name() + "': " + std::to_string(md.num_bodies() - 1) + " bodies, " +
                std::to_string(md.num_coordinates()) + " coordinates, " + std::to_string(md.num_constraints()) +

@@ -77,7 +77,7 @@ AssemblyResult assemble(const Model& m, const VecRef& guess, const std::vector<P
     MatrixXd Jp;
     prescription_rows(m, q, prescribed, rp, Jp);
     r.resize(mc + rp.size());
-    r << constraint_residual(m, q), rp;
+    r << constraint_residual(m, q, options.time), rp;
     if (J) {
       J->resize(mc + rp.size(), n);
       *J << constraint_jacobian(m, q), Jp;
@@ -114,6 +114,8 @@ AssemblyResult assemble(const Model& m, const VecRef& guess, const std::vector<P
     if (worst < mc) {
       for (const Joint& j : m.joints())
         if (worst >= j.first_row && worst < j.first_row + j.rows) culprit = "joint '" + j.name + "'";
+      for (const Drive& d : m.drives())
+        if (worst == d.row) culprit = "drive '" + d.name + "' of joint '" + m.joints()[d.joint].name + "'";
     } else {
       const auto& p = prescribed[worst - mc];
       culprit = p.kind == Prescription::Kind::JointCoordinate
@@ -130,7 +132,7 @@ AssemblyResult assemble(const Model& m, const VecRef& guess, const std::vector<P
 }
 
 VectorXd project_velocities(const Model& m, const VecRef& q, const VecRef& v,
-                            const std::vector<Prescription>& prescribed) {
+                            const std::vector<Prescription>& prescribed, double t) {
   const int n = m.num_coordinates();
   if (q.size() != n || v.size() != n)
     throw ModelError("project_velocities: q has " + std::to_string(q.size()) + " and v " + std::to_string(v.size()) +
@@ -143,6 +145,13 @@ VectorXd project_velocities(const Model& m, const VecRef& q, const VecRef& v,
   MatrixXd A(m.num_constraints() + Jp.rows(), m.num_coordinates());
   A << constraint_jacobian(m, q), Jp;
   if (A.rows() == 0) return v;
+  if (!m.drives().empty()) {
+    // The drives move their joints: A v = b with b = (-Phi_t, 0); v - A^+ (A v - b).
+    VectorXd b = VectorXd::Zero(A.rows());
+    b.head(m.num_constraints()) = -constraint_time_derivative(m, t);
+    const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(A);
+    return v - cod.solve(A * v - b);
+  }
   // v - A^T (A A^T)^+ A v
   const Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(A.transpose());
   const VectorXd y = cod.solve(v);

@@ -225,8 +225,10 @@ class IntegrationRun {
   // Closure diagnostics at every returned state.
   void track_closure(const VectorXd& q, const VectorXd& v) {
     if (m_ > 0) {
-      max_phi_ = std::max(max_phi_, constraint_residual(model_, q).cwiseAbs().maxCoeff());
-      max_phiv_ = std::max(max_phiv_, (constraint_jacobian(model_, q) * v).cwiseAbs().maxCoeff());
+      max_phi_ = std::max(max_phi_, constraint_residual(model_, q, t_).cwiseAbs().maxCoeff());
+      VectorXd phiv = constraint_jacobian(model_, q) * v;
+      if (!model_.drives().empty()) phiv += constraint_time_derivative(model_, t_);
+      max_phiv_ = std::max(max_phiv_, phiv.cwiseAbs().maxCoeff());
     }
   }
 

@@ -47,8 +47,10 @@ ConsistentState consistent_state(const Model& model, double t, const VecRef& q, 
                                  bool project) {
   ConsistentState s;
   if (project) {
-    s.q = assemble(model, q, {}).q;
-    s.v = project_velocities(model, s.q, v);
+    AssemblyOptions at_t;
+    at_t.time = t;
+    s.q = assemble(model, q, {}, at_t).q;
+    s.v = project_velocities(model, s.q, v, {}, t);
   } else {
     s.q = q;
     s.v = v;
@@ -64,7 +66,7 @@ ConsistentState consistent_state(const Model& model, double t, const VecRef& q, 
   }
   // Schur complement of M: (Phi_q M^-1 Phi_q^T) lambda = Phi_q M^-1 f - gamma.
   const MatrixXd Pq = constraint_jacobian(model, s.q);
-  const VectorXd gamma = constraint_gamma(model, s.q, s.v);
+  const VectorXd gamma = constraint_gamma(model, s.q, s.v, t);
   const MatrixXd S = Pq * minv.asDiagonal() * Pq.transpose();
   Eigen::LDLT<MatrixXd> ldlt(S);
   const double dmax = ldlt.vectorD().cwiseAbs().maxCoeff();
@@ -127,6 +129,21 @@ GglSystem::GglSystem(const Model& model)
         }
     }
   }
+  for (const Drive& d : model.drives()) {
+    const Joint& j = model.joints()[d.joint];
+    for (int body : {j.body_a, j.body_b}) {
+      const int c = bodies[body].coordinate;
+      if (c < 0) continue;
+      for (int i = 0; i < 3; ++i) {
+        const int row = d.row, col = c + i;
+        nz(2 * n_ + row, col) = true;
+        nz(2 * n_ + m_ + row, col) = true;
+        nz(2 * n_ + m_ + row, n_ + col) = true;
+        nz(col, 2 * n_ + m_ + row) = true;
+        nz(n_ + col, 2 * n_ + row) = true;
+      }
+    }
+  }
   col_ptr_.assign(N + 1, 0);
   for (int c = 0; c < N; ++c) {
     for (int r = 0; r < N; ++r)
@@ -144,8 +161,9 @@ void GglSystem::residual(double t, const VecRef& y, const VecRef& yp, const VecR
   const VectorXd f = generalized_forces(model_, t, qv, vv, onset);
   F.segment(0, n_) = yp.segment(0, n_) - v - Pq.transpose() * mu;
   F.segment(n_, n_) = mass_.cwiseProduct(yp.segment(n_, n_)) + Pq.transpose() * lambda - f;
-  F.segment(2 * n_, m_) = constraint_residual(model_, qv);
+  F.segment(2 * n_, m_) = constraint_residual(model_, qv, t);
   F.segment(2 * n_ + m_, m_) = Pq * v;
+  if (!model_.drives().empty()) F.segment(2 * n_ + m_, m_) += constraint_time_derivative(model_, t);
 }
 
 void GglSystem::jacobian(double t, const VecRef& y, double cj, const VecRef& onset, Eigen::Ref<MatrixXd> J) const {

@@ -134,7 +134,8 @@ template <class Visitor>
 void for_each_dissipative_term(const Model& m, double t, const VecRef& q, const VecRef& onset, Visitor&& visit) {
   for (const Force& f : m.forces()) {
     if (f.type == ForceType::PointActuator || f.type == ForceType::ConstantForce ||
-        f.type == ForceType::ConstantTorque || f.type == ForceType::Cable || !force_active(f, t))
+        f.type == ForceType::ConstantTorque || f.type == ForceType::Cable || f.type == ForceType::PointForce ||
+        f.type == ForceType::JointTorque || !force_active(f, t))
       continue;
     const bool follower = f.type == ForceType::Load && f.spec.load_axes == LoadAxes::Body;
     if (f.type == ForceType::Load && !follower) continue;
@@ -256,14 +257,24 @@ double cable_length(const Model& m, const VecRef& q, int force) {
 
 double actuator_force(const Model& m, int force, double t) {
   const Force& f = m.forces().at(force);
-  if (f.type != ForceType::PointActuator) throw ModelError("force element '" + f.name + "' is not a point actuator");
+  if (f.type != ForceType::PointActuator && f.type != ForceType::PointForce)
+    throw ModelError("force element '" + f.name + "' is not a point actuator");
   if (std::isnan(t)) throw std::invalid_argument("actuator_force: t is NaN");
+  if (f.type == ForceType::PointForce) return f.spec.drive.at(t);
   return f.spec.pressure.at(t) * f.spec.area;
 }
 
+double actuator_torque(const Model& m, int force, double t) {
+  const Force& f = m.forces().at(force);
+  if (f.type != ForceType::JointTorque) throw ModelError("force element '" + f.name + "' is not a joint torque");
+  if (std::isnan(t)) throw std::invalid_argument("actuator_torque: t is NaN");
+  return f.spec.drive.at(t);
+}
+
 // ---- constraints ---------------------------------------------------------------------
-VectorXd constraint_residual(const Model& m, const VecRef& q) {
+VectorXd constraint_residual(const Model& m, const VecRef& q, double t) {
   check_sizes(m, q, "constraint_residual");
+  if (std::isnan(t)) throw std::invalid_argument("constraint_residual: t is NaN");
   VectorXd phi(m.num_constraints());
   for (const Joint& j : m.joints()) {
     const int bodies[2] = {j.body_a, j.body_b};
@@ -272,7 +283,20 @@ VectorXd constraint_residual(const Model& m, const VecRef& q) {
     detail::joint_residual(j, x.data(), out);
     for (int r = 0; r < j.rows; ++r) phi[j.first_row + r] = out[r];
   }
+  for (const Drive& d : m.drives()) {
+    const Joint& j = m.joints()[d.joint];
+    const int bodies[2] = {j.body_a, j.body_b};
+    phi[d.row] = add_value<2>(m, bodies, q, [&j](const auto* x) { return detail::joint_coordinate(j, x); }) -
+                 d.position.at(t);
+  }
   return phi;
+}
+
+VectorXd constraint_time_derivative(const Model& m, double t) {
+  if (std::isnan(t)) throw std::invalid_argument("constraint_time_derivative: t is NaN");
+  VectorXd phit = VectorXd::Zero(m.num_constraints());
+  for (const Drive& d : m.drives()) phit[d.row] = -d.position.rate(t);
+  return phit;
 }
 
 MatrixXd constraint_jacobian(const Model& m, const VecRef& q) {
@@ -288,12 +312,20 @@ MatrixXd constraint_jacobian(const Model& m, const VecRef& q) {
       for (int i = 0; i < 6; ++i)
         if (idx[i] >= 0) J(j.first_row + r, idx[i]) += out[r].d[i];
   }
+  for (const Drive& d : m.drives()) {
+    const Joint& j = m.joints()[d.joint];
+    const int bodies[2] = {j.body_a, j.body_b};
+    VectorXd row = VectorXd::Zero(m.num_coordinates());
+    add_gradient<2>(m, bodies, q, [&j](const auto* x) { return detail::joint_coordinate(j, x); }, 1.0, row);
+    J.row(d.row) = row.transpose();
+  }
   return J;
 }
 
-VectorXd constraint_gamma(const Model& m, const VecRef& q, const VecRef& v) {
+VectorXd constraint_gamma(const Model& m, const VecRef& q, const VecRef& v, double t) {
   check_sizes(m, q, "constraint_gamma");
   check_sizes(m, v, "constraint_gamma");
+  if (std::isnan(t)) throw std::invalid_argument("constraint_gamma: t is NaN");
   // Second directional derivative of Phi along v: x(s) = q + s v, gamma = -d2 Phi/ds2.
   using D1 = Dual<double, 1>;
   using D2 = Dual<D1, 1>;
@@ -311,6 +343,19 @@ VectorXd constraint_gamma(const Model& m, const VecRef& q, const VecRef& v) {
     D2 out[3];
     detail::joint_residual(j, x.data(), out);
     for (int r = 0; r < j.rows; ++r) gamma[j.first_row + r] = -out[r].d[0].d[0];
+  }
+  for (const Drive& d : m.drives()) {
+    const Joint& j = m.joints()[d.joint];
+    const int bodies[2] = {j.body_a, j.body_b};
+    const auto xq = gather<2>(m, bodies, q), xv = gather<2>(m, bodies, v);
+    std::array<D2, 6> x;
+    for (int i = 0; i < 6; ++i) {
+      D1 inner(xq[i]);
+      inner.d[0] = xv[i];
+      x[i].v = inner;
+      x[i].d[0] = D1(xv[i]);
+    }
+    gamma[d.row] = -detail::joint_coordinate(j, x.data()).d[0].d[0] + d.position.acceleration(t);
   }
   return gamma;
 }
@@ -332,6 +377,12 @@ MatrixXd constraint_hessian_contraction(const Model& m, const VecRef& q, const V
       return sum;
     };
     add_hessian<2>(m, bodies, q, fn, 1.0, H);
+  }
+  for (const Drive& d : m.drives()) {
+    if (w[d.row] == 0.0) continue;
+    const Joint& j = m.joints()[d.joint];
+    const int bodies[2] = {j.body_a, j.body_b};
+    add_hessian<2>(m, bodies, q, [&j](const auto* x) { return detail::joint_coordinate(j, x); }, w[d.row], H);
   }
   return H;
 }
@@ -357,6 +408,20 @@ MatrixXd constraint_velocity_jacobian(const Model& m, const VecRef& q, const Vec
     for (int r = 0; r < j.rows; ++r)
       for (int i = 0; i < 6; ++i)
         if (idx[i] >= 0) J(j.first_row + r, idx[i]) += out[r].d[0].d[i];
+  }
+  for (const Drive& d : m.drives()) {
+    const Joint& j = m.joints()[d.joint];
+    const int bodies[2] = {j.body_a, j.body_b};
+    const auto xq = gather<2>(m, bodies, q), xv = gather<2>(m, bodies, v);
+    std::array<Outer, 6> x;
+    for (int i = 0; i < 6; ++i) {
+      x[i].v = Inner::variable(xq[i], i);
+      x[i].d[0] = Inner(xv[i]);
+    }
+    const Outer out = detail::joint_coordinate(j, x.data());
+    const auto idx = global_index<2>(m, bodies);
+    for (int i = 0; i < 6; ++i)
+      if (idx[i] >= 0) J(d.row, idx[i]) += out.d[0].d[i];
   }
   return J;
 }

@@ -192,6 +192,10 @@ void require_force_fields_finite(const ForceSpec& f, const std::string& what) {
   require_finite(who, "target angle", f.target_angle);
   require_finite(who, "angular stiffness", f.angular_stiffness);
   require_finite(who, "angular damping", f.angular_damping);
+  require_finite(what, "drive", f.drive.value);
+  require_finite(what, "drive start value", f.drive.start_value);
+  require_finite(what, "drive ramp start time", f.drive.start_time);
+  require_finite(what, "drive ramp end time", f.drive.end_time);
 }
 
 // A joint spring-damper or joint hold acts between its joint's two bodies.
@@ -215,6 +219,8 @@ void attach_between_points(const ForceSpec& f, const std::string& what, const st
   if (f.type == ForceType::PointActuator) {
     require_above_zero(what, "area", f.area);
     require_ramp_interval(what, f.pressure);
+  } else if (f.type == ForceType::PointForce) {
+    require_ramp_interval(what, f.drive);
   } else if (f.rest < 0.0) {
     fail(what, "rest length must be >= 0");
   }
@@ -274,7 +280,14 @@ Force build_force(const ForceSpec& f, const std::vector<Body>& bodies, const std
       break;
     case ForceType::LinearSpringDamper:
     case ForceType::PointActuator:
+    case ForceType::PointForce:
       attach_between_points(f, what, bodies, points, r);
+      break;
+    case ForceType::JointTorque:
+      attach_to_joint(f, what, joints, r);
+      if (joints[r.joint].type != JointType::Revolute)
+        fail(what, "joint '" + joints[r.joint].name + "' is not revolute: a torque acts on an angle");
+      require_ramp_interval(what, f.drive);
       break;
     case ForceType::ConstantForce:
     case ForceType::BodyHold:
@@ -316,6 +329,37 @@ std::vector<Force> build_forces(const std::vector<ForceSpec>& specs, const std::
   std::vector<Force> forces;
   for (const auto& f : specs) forces.push_back(build_force(f, bodies, points, joints));
   return forces;
+}
+
+// Drives: one more row of Phi each, after the joints' rows; one per joint, on a revolute or
+// prismatic joint without a joint hold (the hold would fight the prescribed motion).
+std::vector<Drive> build_drives(const std::vector<DriveSpec>& specs, const std::vector<Joint>& joints,
+                                const std::vector<Force>& forces, int& num_constraints) {
+  require_unique_names(specs, "drive");
+  std::vector<Drive> drives;
+  std::set<int> driven;
+  for (const DriveSpec& d : specs) {
+    const std::string what = "drive '" + d.name + "'";
+    Drive r;
+    r.name = d.name;
+    r.joint = joint_of(joints, what, d.joint);
+    const Joint& j = joints[r.joint];
+    if (j.type != JointType::Revolute && j.type != JointType::Prismatic)
+      fail(what, "joint '" + j.name + "' is neither revolute nor prismatic");
+    if (!driven.insert(r.joint).second) fail(what, "joint '" + j.name + "' is driven twice");
+    for (const Force& f : forces)
+      if (f.type == ForceType::JointHold && f.joint == r.joint)
+        fail(what, "joint '" + j.name + "' is also held by joint hold '" + f.name + "'");
+    require_finite(what, "position", d.position.value);
+    require_finite(what, "position start value", d.position.start_value);
+    require_finite(what, "ramp start time", d.position.start_time);
+    require_finite(what, "ramp end time", d.position.end_time);
+    require_ramp_interval(what, d.position);
+    r.position = d.position;
+    r.row = num_constraints++;
+    drives.push_back(r);
+  }
+  return drives;
 }
 
 // Shapes, stored relative to their body's centre of mass.
@@ -441,6 +485,21 @@ double TimeProfile::at(double t) const {
   return start_value + (value - start_value) * shape;
 }
 
+double TimeProfile::rate(double t) const {
+  if (kind == Kind::Constant || !(t < end_time) || t < start_time) return 0.0;
+  const double span = end_time - start_time;
+  const double s = (t - start_time) / span;
+  const double shape = kind == Kind::Linear ? 1.0 : 6.0 * s * (1.0 - s);
+  return (value - start_value) * shape / span;
+}
+
+double TimeProfile::acceleration(double t) const {
+  if (kind != Kind::SmoothRamp || !(t < end_time) || t < start_time) return 0.0;
+  const double span = end_time - start_time;
+  const double s = (t - start_time) / span;
+  return (value - start_value) * (6.0 - 12.0 * s) / (span * span);
+}
+
 double ContactLaw::hysteresis_factor() const {
   const double c = restitution;
   switch (type) {
@@ -475,12 +534,18 @@ int Model::joint_index(const std::string& name) const { return find_named(joints
 int Model::force_index(const std::string& name) const { return find_named(forces_, name, "force element"); }
 int Model::shape_index(const std::string& name) const { return find_named(shapes_, name, "shape"); }
 int Model::contact_index(const std::string& name) const { return find_named(contacts_, name, "contact pair"); }
+int Model::drive_index(const std::string& name) const { return find_named(drives_, name, "drive"); }
 
 std::vector<double> Model::switching_times() const {
   std::vector<double> times;
   for (const auto& f : forces_)
     if ((f.type == ForceType::BodyHold || f.type == ForceType::JointHold) && std::isfinite(f.spec.release_time))
       times.push_back(f.spec.release_time);
+  for (const auto& d : drives_)
+    if (d.position.kind != TimeProfile::Kind::Constant) {
+      times.push_back(d.position.start_time);
+      times.push_back(d.position.end_time);
+    }
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   return times;
@@ -492,6 +557,7 @@ Model::Model(ModelSpec spec) : spec_(std::move(spec)) {
   points_ = build_points(spec_.points, bodies_);
   joints_ = build_joints(spec_.joints, bodies_, points_, num_constraints_);
   forces_ = build_forces(spec_.forces, bodies_, points_, joints_);
+  drives_ = build_drives(spec_.drives, joints_, forces_, num_constraints_);
   shapes_ = build_shapes(spec_.shapes, bodies_);
   contacts_ = build_contacts(spec_.contacts, bodies_, shapes_);
   inequalities_ = build_inequalities(spec_.inequalities, joints_, contacts_, bodies_, points_);

@@ -30,6 +30,10 @@ double reference_energy(const Model& model, const VectorXd& q0, double length_sc
       energy = std::max(energy, p.force.norm() * 10.0 * length_scale);
     else if (f.type == ForceType::ConstantTorque)
       energy = std::max(energy, std::abs(p.torque) * 0.1);
+    else if (f.type == ForceType::PointForce)
+      energy = std::max(energy, std::abs(p.drive.at(kStaticTime)) * 10.0 * length_scale);
+    else if (f.type == ForceType::JointTorque)
+      energy = std::max(energy, std::abs(p.drive.at(kStaticTime)) * 0.1);
     else if (f.type == ForceType::Load)
       energy = std::max(energy, std::abs(p.load_factor.at(kStaticTime)) *
                                     (p.force.norm() * 10.0 * length_scale + std::abs(p.torque) * 0.1));
@@ -80,6 +84,8 @@ StaticProblem::StaticProblem(const Model& model, const VectorXd& q_start, const 
       equality_scale_[j.first_row + r] = angle ? 1.0 : length_scale;
     }
   }
+  for (const Drive& d : model.drives())
+    equality_scale_[d.row] = model.joints()[d.joint].type == JointType::Revolute ? 1.0 : length_scale;
   const int p = num_inequalities();
   inequality_scale_.resize(p);
   lower_.resize(p);
@@ -115,6 +121,13 @@ StaticProblem::StaticProblem(const Model& model, const VectorXd& q_start, const 
     for (int r = 0; r < j.rows; ++r)
       for (int c : cols) jacobian_structure_.push_back({j.first_row + r, c});
     couple({j.body_a, j.body_b});
+  }
+  for (const Drive& d : model.drives()) {
+    const Joint& j = model.joints()[d.joint];
+    std::vector<int> cols;
+    body_columns(j.body_a, cols);
+    if (j.body_b != j.body_a) body_columns(j.body_b, cols);
+    for (int c : cols) jacobian_structure_.push_back({d.row, c});
   }
   for (int k = 0; k < p; ++k) {
     const Inequality& in = model.inequalities()[k];

@@ -32,6 +32,7 @@ struct Prescription {
 struct AssemblyOptions {
   double tolerance = 1e-12;  // max |residual| (m or rad)
   int max_iterations = 100;
+  double time = kStaticTime;  // s: where the drives' rows hold their joints (kernel.hpp)
 };
 
 struct AssemblyResult {
@@ -43,9 +44,9 @@ struct AssemblyResult {
 AssemblyResult assemble(const Model& m, const VecRef& guess, const std::vector<Prescription>& prescribed,
                         const AssemblyOptions& options = {});
 
-// The velocity closest to v (least squares) with Phi_q v = 0 and the prescribed
-// coordinates' rates zero.
+// The velocity closest to v (least squares) with Phi_q v + Phi_t(t) = 0 (the drives' rates
+// at time t; none at kStaticTime) and the prescribed coordinates' rates zero.
 VectorXd project_velocities(const Model& m, const VecRef& q, const VecRef& v,
-                            const std::vector<Prescription>& prescribed = {});
+                            const std::vector<Prescription>& prescribed = {}, double t = kStaticTime);
 
 }  // namespace orthograsp

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "orthograsp/model.hpp"
+#include "orthograsp/static_time.hpp"
 
 namespace orthograsp {
 
@@ -40,11 +41,20 @@ double cable_length(const Model& m, const VecRef& q, int force);
 // pressure profile at t times its area (t = inf: the final value). ModelError if the
 // element is not a point actuator.
 double actuator_force(const Model& m, int force, double t);
+// Torque (N m) of joint torque `force` on its joint's coordinate at time t (t = inf: the
+// final value). ModelError if the element is not a joint torque.
+double actuator_torque(const Model& m, int force, double t);
 
 // ---- constraints ---------------------------------------------------------------
-VectorXd constraint_residual(const Model& m, const VecRef& q);              // Phi, size m
+// Phi stacks the joints' rows, then one row per drive: q_joint - position(t). Only the
+// drive rows depend on t; t = kStaticTime (the default) holds each drive at its final value.
+VectorXd constraint_residual(const Model& m, const VecRef& q, double t = kStaticTime);  // Phi, size m
 MatrixXd constraint_jacobian(const Model& m, const VecRef& q);              // Phi_q, m x n
-VectorXd constraint_gamma(const Model& m, const VecRef& q, const VecRef& v);  // -(Phi_q v)_q v
+// gamma with Phi_q qddot = gamma: -(Phi_q v)_q v - Phi_tt (Phi_qt = 0: the drives' rows are
+// q_joint - position(t))
+VectorXd constraint_gamma(const Model& m, const VecRef& q, const VecRef& v, double t = kStaticTime);
+// Phi_t, size m: -d position/dt on the drive rows, 0 on the joints' (Phi_q v + Phi_t = 0)
+VectorXd constraint_time_derivative(const Model& m, double t);
 // sum_i w_i Hess(Phi_i), n x n: the q-derivative of Phi_q^T w
 MatrixXd constraint_hessian_contraction(const Model& m, const VecRef& q, const VecRef& w);
 // d(Phi_q v)/dq, m x n

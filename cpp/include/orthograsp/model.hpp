@@ -92,6 +92,14 @@ struct Inequality {
   double lower, upper;
 };
 
+// A drive with names resolved: its joint and its row of Phi.
+struct Drive {
+  std::string name;
+  int joint = -1;
+  int row = -1;
+  TimeProfile position;
+};
+
 // The grasp rule with names resolved: the object body (-1: none) and, per required
 // group, its contact pair indices.
 struct GraspIndices {
@@ -117,6 +125,7 @@ class Model {
   const std::vector<Shape>& shapes() const { return shapes_; }
   const std::vector<ContactPair>& contacts() const { return contacts_; }
   const std::vector<Inequality>& inequalities() const { return inequalities_; }
+  const std::vector<Drive>& drives() const { return drives_; }
   const GraspRule& grasp() const { return spec_.grasp; }
   const GraspIndices& grasp_indices() const { return grasp_indices_; }
 
@@ -126,8 +135,10 @@ class Model {
   int force_index(const std::string& name) const;
   int shape_index(const std::string& name) const;
   int contact_index(const std::string& name) const;
+  int drive_index(const std::string& name) const;
 
-  // Times at which a force element switches (hold releases): a dynamic solver stops there.
+  // Times at which a force element switches (hold releases) or a drive's ramp starts or
+  // ends (its acceleration jumps): a dynamic solver stops there.
   std::vector<double> switching_times() const;
 
  private:
@@ -141,6 +152,7 @@ class Model {
   std::vector<Inequality> inequalities_;
   int num_constraints_ = 0;
   GraspIndices grasp_indices_;
+  std::vector<Drive> drives_;
 };
 
 // Validates a model's grasp rule against its bodies and contacts (grasp.cpp); throws

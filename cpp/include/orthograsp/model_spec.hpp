@@ -66,6 +66,10 @@ struct TimeProfile {
   double value = 0.0;        // the final (or constant) value
   double start_time = 0.0, end_time = 0.0;  // s, the ramp interval
   double at(double t) const;
+  // d/dt and d2/dt2 of at(t): zero outside the ramp (one-sided at its ends, where a
+  // SmoothRamp's rate is continuous and its second derivative jumps; a Linear ramp's rate jumps).
+  double rate(double t) const;
+  double acceleration(double t) const;
 };
 
 enum class ForceType {
@@ -78,6 +82,8 @@ enum class ForceType {
   JointHold,           // holds a joint coordinate at a value until release
   Cable,               // tension T(t) along a polyline of body points: V = T(t) L(q)
   Load,                // an external load: factor(t) x (force at point a, moment on its body)
+  PointForce,          // force drive(t), pushing point a and point b apart: V = -F(t) |b - a|
+  JointTorque,         // torque drive(t) on a revolute joint's coordinate: V = -T(t) q_joint
 };
 
 // The axes a Load's force is given in: the world's (conservative, V = -F.x - M phi), or its
@@ -109,6 +115,7 @@ struct ForceSpec {
   // by load_factor(t) (dimensionless; constant 1 unless a dynamic profile is given).
   LoadAxes load_axes = LoadAxes::World;
   TimeProfile load_factor{TimeProfile::Kind::Constant, 1.0, 1.0};
+  TimeProfile drive;  // N, PointForce (a, b); N m, JointTorque (joint)
 };
 
 enum class ShapeType { Circle, Segment };
@@ -168,6 +175,15 @@ struct InequalitySpec {
   double lower = -kInf, upper = kInf;
 };
 
+// A prescribed joint coordinate (a motion actuator): the rheonomic constraint
+// q_joint - position(t) = 0 on a revolute or prismatic joint, one more row of Phi after the
+// joints' rows. The static model holds it at position(kStaticTime), the final value.
+struct DriveSpec {
+  std::string name;
+  std::string joint;
+  TimeProfile position;  // rad or m, the joint's kernel coordinate
+};
+
 struct ModelSpec {
   std::string name = "model";
   std::vector<BodySpec> bodies;  // without ground
@@ -180,6 +196,7 @@ struct ModelSpec {
   GraspRule grasp;  // what holding the object means (grasp_rule.hpp); default: no object declared
   // m/s^2, world axes: every body's weight m g at its centre of mass (V = -m g.x_com).
   Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
+  std::vector<DriveSpec> drives;  // prescribed joint coordinates (constraint rows after the joints')
 };
 
 }  // namespace orthograsp

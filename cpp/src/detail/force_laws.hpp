@@ -107,6 +107,17 @@ S force_energy(const Force& f, const Joint* joint, double t, const S* x) {
       const Pose<S> A(x), B(x + 3);
       return -force * element_length(f, B.point(f.b) - A.point(f.a));
     }
+    case ForceType::PointForce: {
+      const double force = p.drive.at(t);
+      if (force == 0.0) return S(0.0);
+      const Pose<S> A(x), B(x + 3);
+      return -force * element_length(f, B.point(f.b) - A.point(f.a));
+    }
+    case ForceType::JointTorque: {
+      const double torque = p.drive.at(t);
+      if (torque == 0.0) return S(0.0);
+      return -torque * joint_coordinate(*joint, x);
+    }
     case ForceType::ConstantForce: {
       const Pose<S> A(x);
       const Vec<S> pa = A.point(f.a);
