@@ -322,8 +322,9 @@ def _optimum_record(concept, ev, win, objective, sense, variables, constraints, 
     # the study's metric columns (CaseResult.row()) at the optimum's equilibrium, then the rest
     metrics = {k: v for k, v in best_point.metrics.items() if not k.startswith(("F_N_", "angle_"))}
     metrics["touching"] = "+".join(gm.touching)
-    if gm.actuator_force_N is not None:
-        metrics["actuator_force_N"] = gm.actuator_force_N
+    for effort in ("actuator_force_N", "actuator_torque_Nm"):  # a motion's needs the multipliers: not here
+        if getattr(gm, effort) is not None:
+            metrics[effort] = getattr(gm, effort)
     metrics.update({k: v for k, v in best_point.metrics.items() if k not in metrics})
     note = ("the cold multistart at the optimum selects the same equilibrium" if same else
             ("the cold multistart at the optimum selects another equilibrium (F_hold "

@@ -57,8 +57,10 @@ def rom_settings(concept, rc) -> RomSettings:
 def free_hand(rc):
     """The resolved concept without contacts (and contact-gap inequalities, and grasp
     groups naming contacts): the hand and the orthosis alone. The object body stays,
-    fixed by the caller."""
-    changes = {"contacts": {}, "inequalities": {k: v for k, v in rc.inequalities.items() if v.type != "contact_gap"}}
+    fixed by the caller. A motion actuator is left out too: the range of motion walks the
+    stroke itself."""
+    changes = {"contacts": {}, "inequalities": {k: v for k, v in rc.inequalities.items() if v.type != "contact_gap"},
+               "actuators": {k: v for k, v in rc.actuators.items() if v.kind != "motion"}}
     changes["grasp"] = dataclasses.replace(rc.grasp, groups={})
     return dataclasses.replace(rc, **changes)
 
@@ -302,6 +304,8 @@ def range_of_motion(concept, step_mm: Optional[float] = None) -> RangeOfMotion:
                         {k: [] for k in settings.transmission}, [], events, [], _Free(rc, model),
                         settings.min_transmission_deg)
     act = rc.actuators.get(rc.roles.actuator, None)
+    if act is not None and not act.between_points:  # a torque or motion does not push along the stroke
+        act = None
     lost = {}
     for s, q, lm, m_ in states:
         rom.stroke_mm.append(1e3 * s)

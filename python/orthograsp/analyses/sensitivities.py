@@ -122,9 +122,9 @@ class Sensitivities:
 # ---- metrics as functions of (model, q) ------------------------------------------------
 def metric_names(rc) -> List[str]:
     """The metrics differentiated: the study's metric columns the concept declares
-    (engine.columns) but the touching set, the actuator force and the fixations' forces, then
+    (engine.columns) but the touching set, the actuator's effort and the fixations' forces, then
     each contact's normal force and each revolute joint's angle."""
-    skipped = {"touching", "actuator_force_N", *interface_column_names(rc)}
+    skipped = {"touching", "actuator_force_N", "actuator_torque_Nm", *interface_column_names(rc)}
     names = [c for c in metric_columns(rc) if c not in skipped]
     names += [f"F_N_{c}_N" for c in rc.contacts]
     names += [f"angle_{j}_deg" for j, jt in rc.joints.items() if jt.type == "revolute"]

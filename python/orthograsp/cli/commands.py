@@ -283,7 +283,8 @@ def _summary(res) -> str:
         parts = [f"F_hold = {m.F_hold_N:.3f} N"] + [f"{g} {v:.3f} N" for g, v in m.F_hold_groups_N.items()]
         for label, value, unit, why in (("F_pull", m.F_pull_N, " N", ""),
                                         ("torque ratio", m.torque_ratio, "", m.torque_ratio_undefined),
-                                        ("stroke", m.stroke_mm, " mm", ""), ("actuator", m.actuator_force_N, " N", "")):
+                                        ("stroke", m.stroke_mm, " mm", ""), ("actuator", m.actuator_force_N, " N", ""),
+                                        ("actuator", m.actuator_torque_Nm, " N*m", "")):
             if value is not None:  # None: the concept declares no such role
                 parts.append(f"{label} = {number_text(value, '{:.4g}' + unit, why)}")
         lines.append("  " + ", ".join(parts))

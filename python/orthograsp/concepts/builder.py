@@ -2,9 +2,12 @@
 
 The builder is generic: it knows nothing about hands. Per model kind:
 
-* static : actuators at their final (constant) pressure, no holds, no friction (the
+* static : actuators at their final (constant) value, no holds, no friction (the
   static model is frictionless [P]), no joint stops (limits are inequalities);
 * dynamic: actuators with their ramp profile, holds, friction, joint stops.
+
+A motion actuator is a drive (one more constraint row): the static model holds its joint at
+the final position, the dynamic one moves it there from its start value (concepts/actuators.py).
 """
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .. import _core
+from .actuators import add_actuator, driven_joints, start_time
 from .cables import add_cables
 from .loads import add_loads
 from .errors import ConceptError
@@ -52,7 +56,9 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
         s.add_joint_spring(f"{SPRING_PREFIX}{sp.name}", sp.joint, sp.stiffness, rest=j.to_kernel(sp.rest),
                            damping=sp.damping if dyn else 0.0)
     for a in rc.actuators.values():
-        if dyn and a.dynamic_profile != "constant":
+        if a.kind != "pressure":
+            add_actuator(s, rc, a, dyn)  # force, torque, motion: concepts/actuators.py
+        elif dyn and a.dynamic_profile != "constant":
             s.add_actuator(a.name, a.a, a.b, a.area, a.pressure, profile=a.dynamic_profile, start_value=0.0,
                            start_time=a.ramp_start, end_time=a.ramp_end)
         else:
@@ -155,21 +161,24 @@ def start_state(rc: Resolved, model: "_core.Model") -> np.ndarray:
     """The assembled start configuration (SI): start joints prescribed, object placed,
     loops closed from the guess; checked against the joint limits and inequalities."""
     guess = initial_guess(rc, model)
-    joints = {name: rc.joints[name].to_kernel(v) for name, v in rc.start.joints.items()}
+    driven = driven_joints(rc)  # a motion actuator prescribes its joint (at the start time's value)
+    joints = {name: rc.joints[name].to_kernel(v) for name, v in rc.start.joints.items() if name not in driven}
     obj = rc.roles.object
     bodies = {f"{obj}.x": rc.start.object[0], f"{obj}.y": rc.start.object[1], f"{obj}.phi": 0.0}
+    t0 = start_time(rc)
     try:
-        q = np.asarray(_core.assemble(model, guess, joints=joints, bodies=bodies))
+        q = np.asarray(_core.assemble(model, guess, joints=joints, bodies=bodies, t=t0))
     except (RuntimeError, ValueError) as exc:
         raise GeometryError(rc.source, "start", f"impossible geometry: {exc}") from None
-    check_configuration(rc, model, q, "start")
+    check_configuration(rc, model, q, "start", t=t0)
     return q
 
 
 def check_configuration(rc: Resolved, model: "_core.Model", q: np.ndarray, path: str,
-                        tolerance: float = 1e-9) -> None:
-    """Raise GeometryError if q violates closure, a joint limit or an inequality."""
-    res = np.abs(np.asarray(_core.constraint_residual(model, q)))
+                        tolerance: float = 1e-9, t: float = _core.STATIC_TIME) -> None:
+    """Raise GeometryError if q violates closure (at time t: the drives' rows), a joint limit
+    or an inequality."""
+    res = np.abs(np.asarray(_core.constraint_residual(model, q, t)))
     if res.size and res.max() > 1e-8:
         raise GeometryError(rc.source, path, f"impossible geometry: loops do not close (|Phi| = {res.max():.3g})")
     h = np.asarray(_core.inequality_values(model, q))

@@ -104,7 +104,7 @@ class Concept:
         joints = read("joints", (units,), lambda: read_joints(r, d.get("joints"), bodies, check_point))
         springs = read("springs", (units,), lambda: read_springs(r, d.get("springs", {}), joints))
         actuators = read("actuators", (units,),
-                         lambda: read_actuators(r, d.get("actuators", {}), check_point))
+                         lambda: read_actuators(r, d.get("actuators", {}), check_point, joints))
         shapes = read("shapes", (units,), lambda: read_shapes(r, d.get("shapes"), bodies))
         contacts = read("contacts", (units,),
                         lambda: read_contacts(r, d.get("contact_law", {}), d.get("contacts"), shapes))

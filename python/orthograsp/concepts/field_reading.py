@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any, Dict, Mapping, Optional
 
 from .fields import INTEGER, NUMBER, POINT, STRING, STRINGS, VEC2, Field, Section
@@ -30,6 +31,8 @@ def read_fields(r: FieldReader, table: Mapping[str, Any], path: str, section: Se
     for f in section.fields:
         if f.name not in allowed or f.name in skip:
             continue
+        if f.variant_defaults:
+            f = replace(f, default=f.default_for(variant))
         if f.name not in table and f.default is None:
             out[f.name] = None
             continue

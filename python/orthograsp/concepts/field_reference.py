@@ -39,7 +39,8 @@ def _bounds(f: Field) -> str:
 def _default(f: Field) -> str:
     if f.default is None:
         return ""
-    return f"`{list(f.default) if isinstance(f.default, tuple) else f.default}`"
+    text = f"`{list(f.default) if isinstance(f.default, tuple) else f.default}`"
+    return text + "".join(f"; {variant}: `{value}`" for variant, value in f.variant_defaults)
 
 
 def _section(s: Section) -> List[str]:

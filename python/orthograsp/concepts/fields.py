@@ -19,12 +19,15 @@ from .multistart_modes import MULTISTART_MODE_NAMES
 from .units import CONTACT_STIFFNESS, DIMENSIONLESS, OPTIONAL_UNITS, UNITS
 
 __all__ = ["Field", "Section", "SECTIONS", "TOP_LEVEL", "TOP_REQUIRED", "REMOVED", "check_removed", "section", "JOINT_UNITS",
-           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES"]
+           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES", "ACTUATOR_KINDS"]
 
 BODY_ROLES = ("hand", "orthosis", "object", "ground")
 LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
 PROFILES = ("constant", "linear", "smooth")
 LOAD_AXES = ("world", "body")
+# [actuators.<name>] type: a pressure on an area (the default), a force between two points, a
+# torque on a revolute joint, a prescribed joint coordinate (docs/actuators.md)
+ACTUATOR_KINDS = ("pressure", "force", "torque", "motion")
 
 # A unit that depends on the joint a field belongs to: (revolute joint's, prismatic joint's).
 JointUnit = Tuple[str, str]
@@ -63,6 +66,11 @@ class Field:
     choices: Tuple[str, ...] = ()
     finite: bool = True  # False: +-inf allowed (open bounds)
     doc: str = ""
+    variant_defaults: Tuple[Tuple[str, Any], ...] = ()  # (type, default) where a type's differs
+
+    def default_for(self, variant: Optional[str]) -> Any:
+        """The default of the field for the section's `type` = variant."""
+        return dict(self.variant_defaults).get(variant, self.default)
 
 
 @dataclass(frozen=True)
@@ -111,7 +119,8 @@ SECTIONS: Tuple[Section, ...] = (
                         Field("description", STRING))),
     Section("units", tuple(Field(kind, STRING, required=kind not in OPTIONAL_UNITS, choices=tuple(units),
                                  doc="only with [gravity]" if kind == "acceleration" else
-                                 "only with a load's moment" if kind == "moment" else "")
+                                 "only with a load's moment" if kind == "moment" else
+                                 "only with a torque actuator" if kind == "torque" else "")
                            for kind, units in UNITS.items())),
     Section("parameters", (), closed=False, doc="name = number"),
     Section("derived", (), closed=False, doc="name = number or expression"),
@@ -146,10 +155,25 @@ SECTIONS: Tuple[Section, ...] = (
         Field("rest", NUMBER, JOINT_UNITS["coordinate"], default=0.0),
         Field("damping", NUMBER, JOINT_UNITS["damping"], minimum=0, default=0.0))),
     Section("actuators.<name>", (
+        Field("type", STRING, choices=ACTUATOR_KINDS, default="pressure"),
         Field("a", POINT, required=True), Field("b", POINT, required=True),
         Field("bore", NUMBER, "length", minimum=0, exclusive_minimum=True, doc="or area"),
         Field("area", NUMBER, minimum=0, exclusive_minimum=True, doc="length^2; or bore"),
-        Field("pressure", NUMBER, "pressure", minimum=0, required=True)) + _RAMP),
+        Field("pressure", NUMBER, "pressure", minimum=0, required=True),
+        Field("force", NUMBER, "force", required=True, doc="> 0 pushes a and b apart"),
+        Field("joint", STRING, required=True, doc="torque: revolute; motion: revolute or prismatic"),
+        Field("torque", NUMBER, "torque", required=True, doc="in the joint's reported positive sense"),
+        Field("position", NUMBER, JOINT_UNITS["coordinate"], required=True,
+              doc="the joint's reported coordinate the motion ends at"),
+        _RAMP[0],
+        Field("ramp_start", NUMBER, "time", default=0.0, doc="motion: where it leaves its start value"),
+        Field("ramp_end", NUMBER, "time", default=0.0, variant_defaults=(("motion", 0.1),),
+              doc="motion: where it reaches position (C1 smoothstep)")),
+        variants={"pressure": ("type", "a", "b", "bore", "area", "pressure", "dynamic_profile", "ramp_start",
+                               "ramp_end"),
+                  "force": ("type", "a", "b", "force", "dynamic_profile", "ramp_start", "ramp_end"),
+                  "torque": ("type", "joint", "torque", "dynamic_profile", "ramp_start", "ramp_end"),
+                  "motion": ("type", "joint", "position", "ramp_start", "ramp_end")}),
     Section("cables.<name>", (
         Field("path", STRINGS, required=True, doc=">= 2 body/point"),
         Field("tension", NUMBER, "force", minimum=0, required=True)) + _RAMP),

@@ -97,6 +97,7 @@ def _field(path: str, f: Field) -> Dict[str, Any]:
         words.append(f"unit: {_unit_text(f.unit)}")
     if f.default is not None:
         words.append(f"default {list(f.default) if isinstance(f.default, tuple) else f.default}")
+    words += [f"{variant}: default {value}" for variant, value in f.variant_defaults]
     if words:
         out["description"] = "; ".join(words)
     return out
@@ -117,6 +118,8 @@ def _variant(s: Section, variant: Optional[str]) -> Dict[str, Any]:
         props["type"] = dict(props["type"], const=variant)
     out: Dict[str, Any] = {"type": "object", "properties": props}
     required = list(s.required(variant))
+    if variant is not None and variant != s.field("type").default:  # a type with a default may be left out
+        required = ["type"] + [n for n in required if n != "type"]
     if required:
         out["required"] = required
     if s.closed:
@@ -130,7 +133,9 @@ def _section(s: Section) -> Dict[str, Any]:
     if s.path == "derived":
         return {"type": "object", "additionalProperties": dict(_NUMBER), "description": s.doc}
     if s.variants:
-        return {"type": "object", "required": ["type"], "anyOf": [_variant(s, v) for v in s.variants]}
+        if s.field("type").required:
+            return {"type": "object", "required": ["type"], "anyOf": [_variant(s, v) for v in s.variants]}
+        return {"type": "object", "anyOf": [_variant(s, v) for v in s.variants]}
     return _variant(s, None)
 
 

@@ -63,6 +63,7 @@ MAX_SI = {
     "velocity": 1e3,               # m/s
     "energy": 1e12,                # J
     "contact_stiffness": 1e30,     # N/m^n
+    "torque": 1e12,                # N*m (a torque actuator)
 }
 MAX_CONTACT_EXPONENT = 10.0       # n of a contact law: K_c delta^n stays finite for delta <= MAX_SI length
 

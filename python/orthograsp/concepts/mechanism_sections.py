@@ -9,6 +9,7 @@ import re
 from typing import Any, Dict
 
 from . import limits
+from .actuators import MOTION_PROFILE
 from .field_reading import read_field, read_fields
 from .fields import section
 from .joint_stops import joint_stop
@@ -113,32 +114,69 @@ def read_springs(r, table, joints) -> Dict[str, RSpring]:
     return out
 
 
-def read_actuators(r, table, check_point) -> Dict[str, RActuator]:
+def read_actuators(r, table, check_point, joints) -> Dict[str, RActuator]:
+    """[actuators.<name>] of every kind (fields.ACTUATOR_KINDS; docs/actuators.md)."""
     t = r.table(table, "actuators", required=False)
     out = {}
     for name, at in t.items():
         path = f"actuators.{name}"
         at = r.table(at, path)
-        v = read_fields(r, at, path, _ACTUATOR)
-        a, b = v["a"], v["b"]
-        check_point(a, f"{path}.a")
-        check_point(b, f"{path}.b")
-        if (v["bore"] is None) == (v["area"] is None):
-            raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
-        if v["bore"] is not None:
-            bore = v["bore"]
-            area = r.finite(f"{path}.bore", lambda: math.pi * bore**2 / 4.0)
-        else:  # the table reads it as a plain number: its unit is the square of the length unit
-            area_raw = v["area"]
-            area = r.finite(f"{path}.area", lambda: area_raw * r.units.factor("length") ** 2)
-            if area > limits.MAX_SI["length"] ** 2:  # a bore's square is bounded by the length bound
-                raise r.error(f"{path}.area", f"{area:.3g} m^2 is beyond the bound of "
-                                              f"{limits.MAX_SI['length'] ** 2:g} m^2 (the square of the length bound)")
-        profile, t0, t1 = v["dynamic_profile"], v["ramp_start"], v["ramp_end"]
-        if profile != "constant" and not t1 > t0:
-            raise r.error(f"{path}.ramp_end", f"must be after ramp_start for a '{profile}' profile")
-        out[name] = RActuator(name, a, b, area, v["pressure"], profile, t0, t1)
+        kind = r.string(at, "type", path, _ACTUATOR.field("type").choices, default=_ACTUATOR.field("type").default)
+        if kind == "pressure":
+            out[name] = _pressure_actuator(r, at, path, name, check_point)
+        elif kind == "force":
+            v = read_fields(r, at, path, _ACTUATOR, variant=kind)
+            check_point(v["a"], f"{path}.a")
+            check_point(v["b"], f"{path}.b")
+            _check_ramp(r, path, v)
+            out[name] = RActuator(name, v["a"], v["b"], 0.0, 0.0, v["dynamic_profile"], v["ramp_start"], v["ramp_end"],
+                                  kind=kind, push=v["force"])
+        else:
+            r.keys(at, path, _ACTUATOR.names(kind), _ACTUATOR.required(kind))
+            joint = r.string(at, "joint", path)
+            if joint not in joints:
+                raise r.error(f"{path}.joint", f"unknown joint '{joint}'")
+            rev = joints[joint].type == "revolute"
+            if kind == "torque":
+                if not rev:
+                    raise r.error(f"{path}.joint", f"joint '{joint}' is prismatic: a torque acts on a revolute "
+                                                   "joint (drive a prismatic joint with type = \"force\" or "
+                                                   "\"motion\")")
+                if not r.units.declares("torque"):
+                    raise r.error("units.torque", f"missing field: {path}.torque needs a torque unit "
+                                                  "(e.g. torque = \"N*m\")")
+            v = read_fields(r, at, path, _ACTUATOR, variant=kind, revolute=rev)
+            v.setdefault("dynamic_profile", MOTION_PROFILE)  # a motion has no other
+            _check_ramp(r, path, v)
+            out[name] = RActuator(name, "", "", 0.0, 0.0, v["dynamic_profile"], v["ramp_start"], v["ramp_end"],
+                                  kind=kind, joint=joint, torque=v.get("torque", 0.0), position=v.get("position", 0.0))
     return out
+
+
+def _check_ramp(r, path: str, v) -> None:
+    profile, t0, t1 = v["dynamic_profile"], v["ramp_start"], v["ramp_end"]
+    if profile != "constant" and not t1 > t0:
+        raise r.error(f"{path}.ramp_end", f"must be after ramp_start for a '{profile}' profile")
+
+
+def _pressure_actuator(r, at, path: str, name: str, check_point) -> RActuator:
+    v = read_fields(r, at, path, _ACTUATOR, variant="pressure")
+    a, b = v["a"], v["b"]
+    check_point(a, f"{path}.a")
+    check_point(b, f"{path}.b")
+    if (v["bore"] is None) == (v["area"] is None):
+        raise r.error(f"{path}.bore", "give exactly one of bore (a length) and area (length^2)")
+    if v["bore"] is not None:
+        bore = v["bore"]
+        area = r.finite(f"{path}.bore", lambda: math.pi * bore**2 / 4.0)
+    else:  # the table reads it as a plain number: its unit is the square of the length unit
+        area_raw = v["area"]
+        area = r.finite(f"{path}.area", lambda: area_raw * r.units.factor("length") ** 2)
+        if area > limits.MAX_SI["length"] ** 2:  # a bore's square is bounded by the length bound
+            raise r.error(f"{path}.area", f"{area:.3g} m^2 is beyond the bound of "
+                                          f"{limits.MAX_SI['length'] ** 2:g} m^2 (the square of the length bound)")
+    _check_ramp(r, path, v)
+    return RActuator(name, a, b, area, v["pressure"], v["dynamic_profile"], v["ramp_start"], v["ramp_end"])
 
 
 def read_shapes(r, table, bodies) -> Dict[str, RShape]:

@@ -65,6 +65,10 @@ class RSpring:
 
 @dataclass
 class RActuator:
+    """An actuator of any kind (fields.ACTUATOR_KINDS). Pressure: area x pressure between a
+    and b; force: `push` between a and b; torque: `torque` on `joint`; motion: `joint`
+    prescribed, ending at `position`. Values SI, the joint's reported convention."""
+
     name: str
     a: str
     b: str
@@ -73,10 +77,21 @@ class RActuator:
     dynamic_profile: str
     ramp_start: float
     ramp_end: float
+    kind: str = "pressure"
+    joint: str = ""  # torque, motion
+    push: float = 0.0  # N, force (> 0 pushes a and b apart)
+    torque: float = 0.0  # N m, torque, in the joint's reported positive sense
+    position: float = 0.0  # rad or m, motion: the joint's reported coordinate it ends at
 
     @property
     def force(self) -> float:
-        return self.area * self.pressure
+        """The force between a and b (pressure and force kinds; 0 for the others)."""
+        return self.area * self.pressure if self.kind == "pressure" else self.push if self.kind == "force" else 0.0
+
+    @property
+    def between_points(self) -> bool:
+        """A force along the line of two points (pressure, force), not on a joint."""
+        return self.kind in ("pressure", "force")
 
 
 @dataclass
@@ -145,7 +160,7 @@ class RRoles:
     object: str  # the free object body
     contact_stiffness: str = ""  # parameter a series may override (K_c)
     contact_exponent: str = ""  # parameter (n)
-    actuator: str = ""  # actuator -> actuator_force_N
+    actuator: str = ""  # actuator -> actuator_force_N or actuator_torque_Nm (engine/metrics.py)
     stroke_joint: str = ""  # prismatic joint -> stroke_mm
     mcp_joint: str = ""  # revolute; with pip_joint -> torque_ratio
     pip_joint: str = ""

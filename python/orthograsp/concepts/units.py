@@ -33,9 +33,10 @@ UNITS: Dict[str, Dict[str, float]] = {
     "contact_stiffness": {"N/m^n": 1.0, "N/mm^n": 1000.0},  # per-length base: the factor is base**n
     "acceleration": {"m/s^2": 1.0, "mm/s^2": 1e-3, "g": 9.80665},
     "moment": {"N*m": 1.0, "N*mm": 1e-3},
+    "torque": {"N*m": 1.0, "N*mm": 1e-3},
 }
-# Kinds a concept declares only when it uses them ([gravity]; a load's moment).
-OPTIONAL_UNITS = ("acceleration", "moment")
+# Kinds a concept declares only when it uses them ([gravity]; a load's moment; a torque actuator).
+OPTIONAL_UNITS = ("acceleration", "moment", "torque")
 DIMENSIONLESS = "1"
 CONTACT_STIFFNESS = "contact_stiffness"
 

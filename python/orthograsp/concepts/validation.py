@@ -20,6 +20,7 @@ from __future__ import annotations
 import re
 from typing import List
 
+from .actuators import independent_start_joints
 from .builder import SPRING_PREFIX, build_model
 from .errors import ConceptError
 from .resolved import Resolved
@@ -40,6 +41,7 @@ def validate_resolved(rc: Resolved):
     returns the kernel model built on the way (so that a caller builds it once)."""
     _check_fixed(rc)
     _check_roles(rc)
+    _check_motion_actuators(rc)
     model = _kernel_model(rc)
     _check_degrees_of_freedom(rc, model)
     return model
@@ -70,22 +72,47 @@ def _check_roles(rc: Resolved) -> None:
     joined = _joints_of(rc, obj)
     if joined:
         raise _error(rc, "roles.object", f"the object '{obj}' must be a free body, but joint '{joined[0]}' connects it")
-    for name in rc.start.joints:
+    for name in independent_start_joints(rc):  # a motion's joint may be prismatic: it is the drive's
         if rc.joints[name].type != "revolute":
             raise _error(rc, f"start.joints.{name}", f"joint '{name}' is prismatic: the prescribed start joints "
                                                       "are the equilibrium check's independent coordinates, "
                                                       "which must be revolute")
 
 
+def _check_motion_actuators(rc: Resolved) -> None:
+    """A motion actuator prescribes its joint: no other motion actuator or joint hold may
+    (the dynamic model's holds; the static model has none), and its position lies within
+    the joint's limits."""
+    driven = {}
+    for a in rc.actuators.values():
+        if a.kind != "motion":
+            continue
+        path = f"actuators.{a.name}"
+        if a.joint in driven:
+            raise _error(rc, f"{path}.joint", f"joint '{a.joint}' is already driven by motion actuator "
+                                              f"'{driven[a.joint]}'")
+        driven[a.joint] = a.name
+        for h in rc.holds.values():
+            if h.type == "joint" and h.joint == a.joint:
+                raise _error(rc, f"{path}.joint", f"joint '{a.joint}' is also held by [holds.{h.name}]: a "
+                                                  "prescribed joint cannot be held as well (drop the hold, or "
+                                                  "start the motion where the hold would hold it)")
+        j = rc.joints[a.joint]
+        if not j.lower <= a.position <= j.upper:
+            raise _error(rc, f"{path}.position", f"outside joint '{a.joint}''s limits")
+
+
 # the kernel's element kinds (as its messages name them) -> the concept's sections
 _KERNEL_KINDS = {"body": ("bodies",), "joint": ("joints",), "force element": ("springs", "actuators", "holds"),
-                 "shape": ("shapes",), "contact pair": ("contacts",), "inequality": ("inequalities",)}
+                 "shape": ("shapes",), "contact pair": ("contacts",), "inequality": ("inequalities",),
+                 "drive": ("actuators",)}
 
 
 def _element_paths(rc: Resolved, message: str) -> List[str]:
     """Field paths of the elements a kernel message names ("force element 'cylinder': ...")."""
     paths = []
-    for kind, name in re.findall(r"(body|joint|force element|shape|contact pair|inequality) '([^']+)'", message):
+    for kind, name in re.findall(r"(body|joint|force element|shape|contact pair|inequality|drive) '([^']+)'",
+                                 message):
         for section in _KERNEL_KINDS[kind]:
             table = getattr(rc, section)
             key = name[len(SPRING_PREFIX):] if section == "springs" and name.startswith(SPRING_PREFIX) else name
@@ -102,12 +129,14 @@ def _kernel_model(rc: Resolved):
 
 
 def _check_degrees_of_freedom(rc: Resolved, model) -> None:
-    dof = model.num_coordinates - model.num_constraints
-    given = len(rc.start.joints) + len(COORDINATES)  # the start joints and the free object's x, y, phi
+    dof = model.num_coordinates - model.num_constraints  # the drives' rows counted
+    # the start joints (a driven one is the drive's) and the free object's x, y, phi
+    given = len(independent_start_joints(rc)) + len(COORDINATES)
     if given != dof:
         prefix = "dynamic.start.joints and " if rc.kind == "dynamic" else ""
         raise _error(rc, "start.joints",
-                     f"{prefix}start.joints prescribe {len(rc.start.joints)} joint(s) "
-                     f"({', '.join(rc.start.joints) or 'none'}); with the object's x, y, phi that is {given} "
+                     f"{prefix}start.joints prescribe {given - len(COORDINATES)} joint(s) not driven by a "
+                     f"motion actuator ({', '.join(independent_start_joints(rc)) or 'none'}); with the object's "
+                     f"x, y, phi that is {given} "
                      f"coordinates, but the {rc.kind} model has {dof} degrees of freedom: prescribe "
                      f"{'one more joint' if given + 1 == dof else f'{dof - given} more joints' if given < dof else f'{given - dof} fewer'}")

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any, Dict, List, Mapping, Optional
 
 from .interfaces import interface_column_names, interface_columns
-from .metrics import GraspMetrics
+from .metrics import GraspMetrics, effort_column
 
 __all__ = ["metric_columns", "metric_cells", "DEPRECATED_COLUMNS", "current_column", "torque_ratio_label", "stroke_label"]
 
@@ -50,8 +50,9 @@ def _cells(rc, m: Optional[GraspMetrics]) -> Dict[str, Any]:
     out["touching"] = "+".join(m.touching) if m else ""
     if ro.stroke_joint:
         out["stroke_mm"] = m.stroke_mm if m else None
-    if ro.actuator:
-        out["actuator_force_N"] = m.actuator_force_N if m else None
+    if ro.actuator:  # its force or torque (metrics.effort_column)
+        column = effort_column(rc, ro.actuator)
+        out[column] = getattr(m, column) if m else None
     return out
 
 

@@ -27,7 +27,7 @@ from .. import _core
 from ..concepts import Built, Concept
 from ..concepts.validation import validate_resolved
 from .flags import equilibrium_flags, indentation_flags, limit_flags, static_inequality_flags
-from .interfaces import case_interfaces
+from .interfaces import case_interfaces, result_multipliers
 from .metrics import equilibrium_checks, grasp_metrics, torque_ratio_contacts
 from .no_grasp import no_grasp_advice, no_grasp_cause
 from .no_grasp_cause import NoGraspCause
@@ -128,7 +128,7 @@ def _solve_static(built: Built, warm: Optional[CaseResult], overrides) -> CaseRe
             out.no_grasp_cause = no_grasp_cause(built, res.minima)
             out.reason = no_grasp_summary(built, minima, len(starts), out.no_grasp_cause,
                                           no_grasp_advice(built, out.no_grasp_cause, res.minima))
-    out.metrics = grasp_metrics(rc, model, q, out.grasp, STATIC_TIME)
+    out.metrics = grasp_metrics(rc, model, q, out.grasp, STATIC_TIME, lam=result_multipliers(built, res, q))
     out.interfaces = case_interfaces(built, res, q)
     out.checks = equilibrium_checks(rc, model, q, out.grasp, STATIC_TIME)
     if out.success and not res.stability.stable:
@@ -189,7 +189,7 @@ def _solve_dynamic(built: Built) -> CaseResult:
         out.success = False
         out.status = dynamic_case_status(status, False)  # the run settled; the grasp rule's verdict is the case's
         out.reason = f"settled, but not in a grasp: {out.grasp['explanation']}"
-    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final, v=out.v)
+    out.metrics = grasp_metrics(rc, model, q, out.grasp, t_final, v=out.v, lam=result_multipliers(built, res, q))
     out.interfaces = case_interfaces(built, res, q, t_final)
     try:
         # the equilibrium is checked at rest: damping and friction of the residual speeds excluded

@@ -63,6 +63,17 @@ def _actuator_force_on(model, q, t: float, name: str, a, point: str) -> np.ndarr
     return _core.actuator_force(model, name, t) * (u if point == a.b else -u)
 
 
+def _prismatic_drive_force_on(rc, model, q: np.ndarray, lam: np.ndarray, a, body: str) -> List[np.ndarray]:
+    """The force a motion actuator on a prismatic joint exerts on `body` (one of the joint's
+    two): its effort -lam_row along the joint's axis, on body b, the opposite on body a."""
+    info = model.joint_info(a.joint)
+    if body not in (info["body_a"], info["body_b"]):
+        return []
+    axis = rotation(_angle(model, q, info["body_a"])) @ np.asarray(rc.joints[a.joint].axis)
+    force = -float(np.asarray(lam)[model.drive_row(a.name)]) * axis
+    return [force if body == info["body_b"] else -force]
+
+
 def interface_forces(rc, model, q: np.ndarray, lam: np.ndarray, t: float = STATIC_TIME) -> Dict[str, InterfaceForce]:
     """The force on the skin at every declared interface, at state q and time t with
     multipliers lam (the convention of the kernel's joint_reaction)."""
@@ -144,9 +155,11 @@ def body_force_balance(rc, model, q: np.ndarray, lam: np.ndarray, body: str, t: 
         r = np.asarray(_core.joint_reaction(model, q, lam, jn))[:2]
         forces.append(r if info["body_b"] == body else -r)
     for a in rc.actuators.values():
+        if a.kind == "motion" and rc.joints[a.joint].type == "prismatic":
+            forces += _prismatic_drive_force_on(rc, model, q, lam, a, body)
         for end in (a.a, a.b):
             if end.split("/")[0] == body and end not in covered_points:
-                forces.append(_actuator_force_on(rc, model, q, t, a.name, end))
+                forces.append(_actuator_force_on(model, q, t, a.name, a, end))
     t_eval = t if math.isfinite(t) else STATIC_TIME
     if v is None:
         reports = _core.contact_reports(model, t_eval, q)

@@ -11,8 +11,8 @@ role is not declared is None (omitted from rows and JSON):
   roles.mcp_contacts, if declared, must be that set), M_PIP the same about the PIP joint;
   both positive in the joint's extension sense (the torque the joint has to resist);
 * stroke_mm = the reported coordinate of roles.stroke_joint (the old name
-  cylinder_length_mm reads the same for one release); actuator_force_N = the force of
-  roles.actuator.
+  cylinder_length_mm reads the same for one release); actuator_force_N or
+  actuator_torque_Nm = the effort of roles.actuator (:func:`actuator_effort`).
 
 The pure functions (:func:`hold_forces`, :func:`moment_about`, :func:`torque_ratio`)
 work on :class:`ContactData` and can be checked by hand; :func:`grasp_metrics` applies
@@ -28,10 +28,11 @@ import numpy as np
 
 from .. import _core
 from ..concepts import ConceptError
+from ..concepts.actuators import independent_start_joints
 from .options import STATIC_TIME
 
 __all__ = ["ContactData", "GraspMetrics", "TORQUE_RATIO_UNDEFINED", "hold_forces", "moment_about", "torque_ratio", "contact_data",
-           "grasp_metrics", "bodies_beyond", "contacts_beyond", "torque_ratio_contacts",
+           "grasp_metrics", "actuator_effort", "effort_column", "bodies_beyond", "contacts_beyond", "torque_ratio_contacts",
            "EquilibriumChecks", "equilibrium_checks", "virtual_displacements",
            "EQUILIBRIUM_TOLERANCE", "RELATIVE_FLOOR", "WORK_KINDS"]
 
@@ -185,7 +186,8 @@ class GraspMetrics:
     M_MCP_Nm: Optional[float] = None
     M_PIP_Nm: Optional[float] = None
     stroke_mm: Optional[float] = None  # roles.stroke_joint
-    actuator_force_N: Optional[float] = None  # roles.actuator
+    actuator_force_N: Optional[float] = None  # roles.actuator: a pressure's, a force's, a prismatic motion's
+    actuator_torque_Nm: Optional[float] = None  # roles.actuator: a torque's, a revolute motion's
 
     @property
     def torque_ratio_undefined(self) -> str:
@@ -207,9 +209,35 @@ def _joint_centre(model, rc, q, joint: str) -> np.ndarray:
     return np.asarray(_core.point_position(model, q, rc.joints[joint].a))
 
 
-def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[np.ndarray] = None) -> GraspMetrics:
+def actuator_effort(rc, model, name: str, t: float, lam: Optional[np.ndarray]) -> Optional[float]:
+    """What actuator `name` applies at time t: the force (N) along its points (pressure,
+    force), or on its joint's reported coordinate the torque (N m; torque, revolute motion)
+    or the force (N; prismatic motion). A motion's is its drive row's multiplier: the drive
+    applies -lam_row on the kernel coordinate (M v' + Phi_q^T lam = f). None without lam."""
+    a = rc.actuators[name]
+    if a.between_points:
+        return float(_core.actuator_force(model, name, t))  # the kernel's, at t
+    sign = rc.joints[a.joint].sign  # a reported sense's work: T_r d(sign q) = (sign T_r) dq
+    if a.kind == "torque":
+        return float(sign * _core.actuator_torque(model, name, t))
+    if lam is None or np.asarray(lam).size != model.num_constraints:
+        return None
+    return float(-sign * np.asarray(lam)[model.drive_row(name)])
+
+
+def effort_column(rc, name: str) -> str:
+    """The metric an actuator's effort is reported as: actuator_force_N or actuator_torque_Nm."""
+    a = rc.actuators[name]
+    if a.between_points or (a.kind == "motion" and rc.joints[a.joint].type == "prismatic"):
+        return "actuator_force_N"
+    return "actuator_torque_Nm"
+
+
+def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[np.ndarray] = None,
+                  lam: Optional[np.ndarray] = None) -> GraspMetrics:
     """The metrics of a configuration (static: v = None; dynamic: the final v), from the
-    kernel's contact reports and its grasp evaluation `grasp` at the same state (t, q, v)."""
+    kernel's contact reports and its grasp evaluation `grasp` at the same state (t, q, v);
+    lam, the solver's multipliers at q, gives a motion actuator's effort."""
     q = np.asarray(q, dtype=float)
     reports = _core.contact_reports(model, t, q, v) if v is not None else _core.contact_reports(model, t, q)
     cd = contact_data(rc, reports)
@@ -236,7 +264,7 @@ def grasp_metrics(rc, model, q: np.ndarray, grasp: Dict, t: float, v: Optional[n
         j = rc.joints[ro.stroke_joint]
         out.stroke_mm = float(1e3 * j.from_kernel(jc[model.joint_index(j.name)]))
     if ro.actuator:
-        out.actuator_force_N = float(_core.actuator_force(model, ro.actuator, t))  # the kernel's, at t
+        setattr(out, effort_column(rc, ro.actuator), actuator_effort(rc, model, ro.actuator, t, lam))
     return out
 
 
@@ -350,14 +378,18 @@ def _cable_works(rc, model, q, dq, t: float) -> List[float]:
 def _named_works(rc, model, q, dq, t_eval, forces, reports, jc) -> Dict[str, List[float]]:
     """The virtual work along dq of every element of the kinds the breakdown names."""
     works: Dict[str, List[float]] = {k: [] for k in WORK_KINDS if k not in ("other_J", "limits_J")}
+    dtheta = np.asarray(_core.joint_rates(model, q, dq))
     for a_name, a in rc.actuators.items():
+        if a.kind == "torque":  # T dq on the joint's kernel coordinate
+            works["actuator_J"].append(forces[a_name] * float(dtheta[model.joint_index(a.joint)]))
+        if not a.between_points:  # a motion's joint is held by its drive: dq does not move it
+            continue
         pa = np.asarray(_core.point_position(model, q, a.a))
         pb = np.asarray(_core.point_position(model, q, a.b))
         u = (pb - pa) / np.linalg.norm(pb - pa)
         dpa = np.asarray(_core.point_velocity(model, q, dq, a.a))
         dpb = np.asarray(_core.point_velocity(model, q, dq, a.b))
         works["actuator_J"].append(forces[a_name] * float(u @ (dpb - dpa)))
-    dtheta = np.asarray(_core.joint_rates(model, q, dq))
     for s in rc.springs.values():
         j = rc.joints[s.joint]
         k = model.joint_index(s.joint)
@@ -432,12 +464,14 @@ def equilibrium_checks(rc, model, q: np.ndarray, grasp: Dict, t: float = STATIC_
     t_eval = t if math.isfinite(t) else STATIC_TIME
     obj = rc.roles.object
     if independent is None:
-        independent = list(rc.start.joints) + [f"{obj}.x", f"{obj}.y", f"{obj}.phi"]
+        independent = independent_start_joints(rc) + [f"{obj}.x", f"{obj}.y", f"{obj}.phi"]
     dqs = virtual_displacements(rc, model, q, independent)
     total = np.asarray(_core.generalized_forces(model, t_eval, q, np.zeros_like(q)))  # every element, summed
     reports = _core.contact_reports(model, t_eval, q)
     jc = np.asarray(_core.joint_coordinates(model, q))
-    forces = {a: _core.actuator_force(model, a, t_eval) for a in rc.actuators}  # the kernel's, at this time
+    forces = {a: _core.actuator_force(model, a, t_eval) if act.between_points else  # the kernel's, at this time
+              _core.actuator_torque(model, a, t_eval) if act.kind == "torque" else 0.0
+              for a, act in rc.actuators.items()}
     applied = np.array([float(total @ dq) for dq in dqs.values()])
     # the static model's limits and [inequalities] hold by reactions (the dynamic model's by stops)
     limits = _limit_reactions(model, q, list(dqs.values()), applied) if rc.kind == "static" else {}
