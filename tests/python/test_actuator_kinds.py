@@ -235,3 +235,21 @@ def test_a_pressure_actuator_balances_the_rod_it_ends_on():
     assert case.success, case.reason
     total, scale = body_force_balance(built.rc, built.model, case.q, np.asarray(case.raw.lam), "rod")
     assert scale > 10.0 and np.linalg.norm(total) <= 1e-9 * scale, (total, scale)
+
+
+def test_the_json_schema_takes_each_kind_and_its_fields_only():
+    """`orthograsp schema --json` (concepts/json_schema.py): each test concept validates; a
+    motion with a torque field, or a force without its type (so a pressure's fields), does not."""
+    import tomllib
+
+    jsonschema = pytest.importorskip("jsonschema")
+    from orthograsp.concepts.json_schema import concept_json_schema
+
+    schema = concept_json_schema()
+    for path in (TORQUE, FORCE, MOTION, STROKE):
+        jsonschema.validate(tomllib.loads(path.read_text()), schema)
+    for path, edit in ((MOTION, lambda a: a.update(torque=1.0)), (FORCE, lambda a: a.pop("type"))):
+        data = tomllib.loads(path.read_text())
+        edit(data["actuators"]["motor" if "motor" in data["actuators"] else "cylinder"])
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(data, schema)
