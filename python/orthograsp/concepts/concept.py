@@ -118,7 +118,7 @@ class Concept:
             springs = read("beam_springs", (file_springs, beams),
                            lambda: beams.merged(r, "springs", file_springs, beams.springs))
         actuators = read("actuators", (units,),
-                         lambda: read_actuators(r, d.get("actuators", {}), check_point))
+                         lambda: read_actuators(r, d.get("actuators", {}), check_point, joints))
         shapes = read("shapes", (units,), lambda: read_shapes(r, d.get("shapes"), bodies))
         contacts = read("contacts", (units,),
                         lambda: read_contacts(r, d.get("contact_law", {}), d.get("contacts"), shapes))

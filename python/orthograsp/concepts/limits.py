@@ -64,6 +64,7 @@ MAX_SI = {
     "energy": 1e12,                # J
     "contact_stiffness": 1e30,     # N/m^n
     "density": 1e6,                # kg/m^3
+    "torque": 1e12,                # N*m (a torque actuator)
 }
 MAX_BEAM_SEGMENTS = 100          # [beams.<name>] segments: links of one pseudo-rigid-body chain
 MAX_CONTACT_EXPONENT = 10.0       # n of a contact law: K_c delta^n stays finite for delta <= MAX_SI length

@@ -34,9 +34,11 @@ UNITS: Dict[str, Dict[str, float]] = {
     "acceleration": {"m/s^2": 1.0, "mm/s^2": 1e-3, "g": 9.80665},
     "moment": {"N*m": 1.0, "N*mm": 1e-3},
     "density": {"kg/m^3": 1.0, "g/cm^3": 1e3, "g/mm^3": 1e6},
+    "torque": {"N*m": 1.0, "N*mm": 1e-3},
 }
-# Kinds a concept declares only when it uses them ([gravity]; a load's moment; a beam's density).
-OPTIONAL_UNITS = ("acceleration", "moment", "density")
+# Kinds a concept declares only when it uses them ([gravity]; a load's moment; a beam's density;
+# a torque actuator).
+OPTIONAL_UNITS = ("acceleration", "moment", "density", "torque")
 DIMENSIONLESS = "1"
 CONTACT_STIFFNESS = "contact_stiffness"
 
