@@ -335,6 +335,21 @@ void bind_model(py::module_& m) {
           },
           py::arg("name"), py::arg("body"), py::arg("centre"), py::arg("radius"))
       .def(
+          "add_ellipse",
+          [](ModelSpec& s, const std::string& name, const std::string& body, const std::vector<double>& centre,
+             const std::vector<double>& semi_axes, double angle) {
+            ShapeSpec sh;
+            sh.name = name;
+            sh.body = body;
+            sh.type = ShapeType::Ellipse;
+            sh.a = vec2(centre, "ellipse '" + name + "'");
+            sh.semi_axes = vec2(semi_axes, "ellipse '" + name + "' semi-axes");
+            sh.angle = angle;
+            s.shapes.push_back(sh);
+          },
+          py::arg("name"), py::arg("body"), py::arg("centre"), py::arg("semi_axes"), py::arg("angle") = 0.0,
+          "An ellipse: centre (m), semi-axes (a, b) (m), angle of its a axis in the body frame (rad).")
+      .def(
           "add_segment",
           [](ModelSpec& s, const std::string& name, const std::string& body, const std::vector<double>& a,
              const std::vector<double>& b) {
@@ -367,7 +382,8 @@ void bind_model(py::module_& m) {
           py::arg("name"), py::arg("circle"), py::arg("segment"), py::arg("law") = "hertz",
           py::arg("stiffness") = 1e5, py::arg("exponent") = 1.5, py::arg("restitution") = 1.0,
           py::arg("onset_velocity_floor") = 0.01, py::arg("friction") = 0.0, py::arg("transition_velocity") = 0.01,
-          "Compliant contact of a circle against a segment: F_N = K delta^n (1 + chi delta_dot / v_onset).")
+          "Compliant contact of a convex shape (`circle`: a circle or an ellipse) against a segment or a pad "
+          "(`segment`: a segment or a circle on another body): F_N = K delta^n (1 + chi delta_dot / v_onset).")
       .def(
           "add_point_line_distance",
           [](ModelSpec& s, const std::string& name, const std::string& p1, const std::string& p2,
@@ -532,11 +548,13 @@ void bind_model(py::module_& m) {
              const Eigen::Vector2d com = md.bodies()[s.body].com;
              py::dict d;
              d["name"] = s.name;
-             d["type"] = s.type == ShapeType::Circle ? "circle" : "segment";
+             d["type"] = s.type == ShapeType::Circle ? "circle" : s.type == ShapeType::Ellipse ? "ellipse" : "segment";
              d["body"] = md.bodies()[s.body].name;
              d["a"] = Eigen::Vector2d(s.a + com);
              d["b"] = Eigen::Vector2d(s.b + com);
              d["radius"] = s.radius;
+             d["semi_axes"] = s.semi_axes;
+             d["angle"] = s.angle;
              return d;
            },
            py::arg("name"), "Shape geometry in its body's frame.")

@@ -336,6 +336,14 @@ std::vector<Shape> build_shapes(const std::vector<ShapeSpec>& specs, const std::
     r.radius = s.radius;
     require_finite(what, "radius", s.radius);
     if (s.type == ShapeType::Circle) require_above_zero(what, "radius", s.radius);
+    r.semi_axes = s.semi_axes;
+    r.angle = s.angle;
+    if (s.type == ShapeType::Ellipse) {
+      require_finite(what, "semi-axes", s.semi_axes);
+      require_finite(what, "angle", s.angle);
+      require_above_zero(what, "semi-axis a", s.semi_axes.x());
+      require_above_zero(what, "semi-axis b", s.semi_axes.y());
+    }
     if (s.type == ShapeType::Segment && !((s.b - s.a).norm() > 1e-12)) fail(what, "segment has zero length");
     shapes.push_back(r);
   }
@@ -357,7 +365,8 @@ void require_contact_law(const ContactSpec& c, const std::string& what) {
   if (c.friction.coefficient > 0.0) require_above_zero(what, "friction transition velocity", c.friction.transition_velocity);
 }
 
-// Contact pairs: a circle of one body against a segment of another, each pair once.
+// Contact pairs: a convex shape (circle or ellipse) of one body against a segment or a pad
+// (a circle) of another, each pair once.
 std::vector<ContactPair> build_contacts(const std::vector<ContactSpec>& specs, const std::vector<Body>& bodies,
                                         const std::vector<Shape>& shapes) {
   require_unique_names(specs, "contact pair");
@@ -368,8 +377,10 @@ std::vector<ContactPair> build_contacts(const std::vector<ContactSpec>& specs, c
     r.name = c.name;
     r.circle = shape_of(shapes, what, c.circle);
     r.segment = shape_of(shapes, what, c.segment);
-    if (shapes[r.circle].type != ShapeType::Circle) fail(what, "shape '" + c.circle + "' is not a circle");
-    if (shapes[r.segment].type != ShapeType::Segment) fail(what, "shape '" + c.segment + "' is not a segment");
+    if (shapes[r.circle].type == ShapeType::Segment)
+      fail(what, "shape '" + c.circle + "' is a segment, not a circle or an ellipse");
+    if (shapes[r.segment].type == ShapeType::Ellipse)
+      fail(what, "shape '" + c.segment + "' is an ellipse, not a segment or a circle (a pad)");
     r.body_circle = shapes[r.circle].body;
     r.body_segment = shapes[r.segment].body;
     if (r.body_circle == r.body_segment)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <exception>
 
+#include "detail/force_laws.hpp"
 #include "orthograsp/assembly.hpp"
 #include "orthograsp/kernel.hpp"
 #include "orthograsp/static_time.hpp"
@@ -60,7 +61,7 @@ Tunnelling find_tunnelling(const Model& m, const Eigen::VectorXd& before, const 
     const ContactPair& c = m.contacts()[k];
     if (at_before[k].gap >= 0.0 && !at_after[k].active() && centre_crossed(m, k, before, after))
       return {TunnellingKind::CentreCrossed, k};
-    const double size = std::min(m.shapes()[c.circle].radius, (m.shapes()[c.segment].b - m.shapes()[c.segment].a).norm());
+    const double size = detail::contact_size(m.shapes()[c.circle], m.shapes()[c.segment]);
     if (at_after[k].indentation > kTunnellingIndentationFraction * size && at_after[k].indentation > at_before[k].indentation)
       return {TunnellingKind::DeepIndentation, k};
   }

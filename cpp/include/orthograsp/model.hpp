@@ -72,11 +72,13 @@ struct Shape {
   int body;
   Eigen::Vector2d a, b;  // relative to the centre of mass
   double radius;
+  Eigen::Vector2d semi_axes = Eigen::Vector2d::Zero();  // ellipses
+  double angle = 0.0;                                   // ellipses, rad in the body frame
 };
 
 struct ContactPair {
   std::string name;
-  int circle, segment;  // shape indices
+  int circle, segment;  // shape indices: the convex shape, and the segment or pad it meets
   int body_circle, body_segment;
   ContactLaw law;
   Friction friction;

@@ -111,15 +111,17 @@ struct ForceSpec {
   TimeProfile load_factor{TimeProfile::Kind::Constant, 1.0, 1.0};
 };
 
-enum class ShapeType { Circle, Segment };
+enum class ShapeType { Circle, Segment, Ellipse };
 
 struct ShapeSpec {
   std::string name;
   std::string body;
   ShapeType type = ShapeType::Segment;
-  Eigen::Vector2d a = Eigen::Vector2d::Zero();  // circle centre, or segment end A (user frame)
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();  // circle or ellipse centre, or segment end A (user frame)
   Eigen::Vector2d b = Eigen::Vector2d::Zero();  // segment end B
   double radius = 0.0;                          // m, circles
+  Eigen::Vector2d semi_axes = Eigen::Vector2d::Zero();  // m, ellipses: (a, b)
+  double angle = 0.0;  // rad, ellipses: the a axis in the body's user frame
 };
 
 // Normal force F_N = K delta^n (1 + chi(c_r) * delta_dot / v_onset), F_N >= 0.
@@ -147,8 +149,8 @@ struct Friction {
 
 struct ContactSpec {
   std::string name;
-  std::string circle;   // shape name, a Circle
-  std::string segment;  // shape name, a Segment on another body
+  std::string circle;   // shape name, the convex shape: a Circle or an Ellipse
+  std::string segment;  // shape name on another body: a Segment, or a Circle (a pad)
   ContactLaw law;
   Friction friction;
 };

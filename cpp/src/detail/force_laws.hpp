@@ -12,6 +12,7 @@
 
 #include "detail/coincidence.hpp"
 #include "detail/contact_geometry.hpp"
+#include "detail/convex_contact_geometry.hpp"
 #include "detail/joint_residuals.hpp"
 #include "detail/load_force.hpp"
 #include "orthograsp/model.hpp"
@@ -192,11 +193,33 @@ S cable_segment_energy(const Force& f, int k, double t, const S* x) {
   return f.spec.tension.at(t) * cable_segment_length(f, k, x);
 }
 
-// ---- contact: circle (slot 0) against segment (slot 1) ---------------------------
+// ---- contact: a convex shape (slot 0) against a segment or a pad (slot 1) ----------
+// The circle against a segment is the paper's pair, on its own code path; the other pairs
+// are in convex_contact_geometry.hpp. Parameters named for the paper's pair: `circle` is the
+// convex shape, `segment` the segment or pad it meets.
 template <class S>
 CircleSegmentGeometry<S> contact_geometry(const Shape& circle, const Shape& segment, const S* x) {
   const Pose<S> A(x), B(x + 3);
-  return circle_segment(A.point(circle.a), circle.radius, B.point(segment.a), B.point(segment.b));
+  const bool pad = segment.type == ShapeType::Circle;
+  if (circle.type == ShapeType::Circle) {
+    if (!pad) return circle_segment(A.point(circle.a), circle.radius, B.point(segment.a), B.point(segment.b));
+    return circle_pad(A.point(circle.a), circle.radius, B.point(segment.a), segment.radius);
+  }
+  const S psi = x[2] + circle.angle;
+  const double sa = circle.semi_axes.x(), sb = circle.semi_axes.y();
+  if (pad) return ellipse_point(A.point(circle.a), psi, sa, sb, B.point(segment.a), segment.radius);
+  return ellipse_segment(A.point(circle.a), psi, sa, sb, B.point(segment.a), B.point(segment.b));
+}
+
+// How big a convex shape is: a circle's radius, an ellipse's smaller semi-axis.
+inline double convex_shape_size(const Shape& circle) {
+  return circle.type == ShapeType::Ellipse ? std::min(circle.semi_axes.x(), circle.semi_axes.y()) : circle.radius;
+}
+// The smaller body's size of a contact: the convex shape's, or the counterpart's length
+// (a segment) or radius (a pad).
+inline double contact_size(const Shape& circle, const Shape& segment) {
+  const double other = segment.type == ShapeType::Circle ? segment.radius : (segment.b - segment.a).norm();
+  return std::min(convex_shape_size(circle), other);
 }
 
 template <class S>

@@ -60,7 +60,7 @@ double EventTracker::contact_step_limit(const double* q, const double* v) const 
     const auto r = detail::contact_force(c, circle, m.shapes()[c.segment], 0.0, x, xd);
     const double approach = r.indentation_rate;  // -d(gap)/dt
     if (r.geometry.gap > 0.0 && approach > 0.0)
-      limit = std::min(limit, (r.geometry.gap + 0.5 * circle.radius) / approach);
+      limit = std::min(limit, (r.geometry.gap + 0.5 * detail::convex_shape_size(circle)) / approach);
   }
   return limit;
 }
