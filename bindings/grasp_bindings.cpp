@@ -41,6 +41,8 @@ void bind_grasp(py::module_& m) {
       .def_readonly("holds", &GraspEvaluation::holds)
       .def_readonly("hold_force", &GraspEvaluation::hold_force, "N, sum of normal forces on the object")
       .def_readonly("net_force", &GraspEvaluation::net_force, "N, net contact force on the object (world)")
+      .def_readonly("net_moment", &GraspEvaluation::net_moment,
+                    "N m, a non-circular object's net moment about its centre of mass (0 for circles)")
       .def_readonly("touching", &GraspEvaluation::touching, "contacts on the object above the threshold")
       .def_readonly("missing_groups", &GraspEvaluation::missing_groups)
       .def_readonly("explanation", &GraspEvaluation::explanation)

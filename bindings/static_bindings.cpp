@@ -34,10 +34,10 @@ StaticLinearSolver parse_linear_solver(const std::string& name) {
   throw std::invalid_argument("unknown linear solver '" + name + "' (dense, mumps)");
 }
 
-// q0 one per coordinate, starts (k >= 1, 2).
+// q0 one per coordinate, starts (k >= 1, 2 or 3).
 void require_starts(const Model& model, const Eigen::VectorXd& q0, const Eigen::MatrixXd& starts) {
   require_coordinates(model, q0, "q0");
-  require_size(starts.cols(), 2, "starts", "columns: x, y of the object's centre");
+  if (starts.cols() != 3) require_size(starts.cols(), 2, "starts", "columns: x, y of the object's centre (and its angle)");
   if (starts.rows() == 0) raise_value("argument 'starts'", "has no rows: at least one start is needed");
 }
 

@@ -1,6 +1,7 @@
 // The grasp rule: validation at Model build, and its evaluation at a state.
 #include "orthograsp/grasp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -30,6 +31,15 @@ void add_external_force(const Model& model, double t, const Eigen::VectorXd& q, 
     if (f.type == ForceType::Load && f.body_a == body) net += detail::load_world_force(f, t, q.data() + c);
   const Eigen::Vector2d& g = model.spec().gravity;
   if (g.x() != 0.0 || g.y() != 0.0) net += model.bodies()[body].mass * g;
+}
+
+// The largest semi-axis of the object's ellipses: the lever of its moment check (0: the
+// object has only circles, whose normal forces pass through their centres).
+double noncircular_extent(const Model& model, int body) {
+  double extent = 0.0;
+  for (const Shape& sh : model.shapes())
+    if (sh.body == body && sh.type == ShapeType::Ellipse) extent = std::max(extent, sh.semi_axes.maxCoeff());
+  return extent;
 }
 
 }  // namespace
@@ -135,6 +145,9 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
     if (!any) e.missing_groups.push_back(rule.required_groups[g].name);
   }
   const double net = e.net_force.norm();
+  const double extent = noncircular_extent(model, idx.object);
+  if (extent > 0.0) e.net_moment = generalized_forces(model, t, q, v, onset)[model.bodies()[idx.object].coordinate + 2];
+  const bool turns = extent > 0.0 && !(std::abs(e.net_moment) <= rule.net_force_ratio * e.hold_force * extent);
   const std::string threshold = significant(rule.contact_force_threshold) + " N";
   if (e.touching.empty()) {
     e.verdict = GraspVerdict::NothingTouches;
@@ -148,6 +161,11 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
     e.explanation = "net contact force on '" + rule.object_body + "' is " + significant(net) + " N, more than " +
                     significant(rule.net_force_ratio) + " x F_hold = " + significant(rule.net_force_ratio * e.hold_force) +
                     " N";
+  } else if (turns) {
+    e.verdict = GraspVerdict::Unbalanced;
+    e.explanation = "net moment on '" + rule.object_body + "' is " + significant(e.net_moment) + " N m, more than " +
+                    significant(rule.net_force_ratio) + " x F_hold x its largest semi-axis = " +
+                    significant(rule.net_force_ratio * e.hold_force * extent) + " N m";
   } else {
     e.verdict = GraspVerdict::Holds;
     e.holds = true;

@@ -244,8 +244,14 @@ class MultistartRun {
   // Assembly of one start: the object's centre of mass prescribed, fixed coordinates kept.
   void assemble_start(int i) {
     std::vector<Prescription> p = {Prescription::body(body_, 0, starts_(i, 0)), Prescription::body(body_, 1, starts_(i, 1))};
+    bool angle_fixed = false;
     for (int c : options_.fixed_coordinates)
-      if (c / 3 + 1 != body_ || c % 3 == 2) p.push_back(Prescription::body(c / 3 + 1, c % 3, q0_[c]));
+      if (c / 3 + 1 != body_ || c % 3 == 2) {
+        p.push_back(Prescription::body(c / 3 + 1, c % 3, q0_[c]));
+        angle_fixed = angle_fixed || c / 3 + 1 == body_;
+      }
+    // A third column is the object's angle (a non-circular object tried at several turns).
+    if (starts_.cols() > 2 && !angle_fixed) p.push_back(Prescription::body(body_, 2, starts_(i, 2)));
     try {
       states_[i].q = assemble(model_, q0_, p).q;
       assembled_[i] = 1;
@@ -259,7 +265,8 @@ class MultistartRun {
     std::vector<int> order(num_starts_);
     for (int i = 0; i < num_starts_; ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return (starts_.row(a).transpose() - placed).squaredNorm() < (starts_.row(b).transpose() - placed).squaredNorm();
+      return (starts_.row(a).head<2>().transpose() - placed).squaredNorm() <
+             (starts_.row(b).head<2>().transpose() - placed).squaredNorm();
     });
     return order;
   }

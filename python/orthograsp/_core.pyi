@@ -48,6 +48,8 @@ class ModelSpec:
     def add_joint_hold(self, name: str, joint: str, target: float, stiffness: float, damping: float,
                        release_time: float) -> None: ...
     def add_circle(self, name: str, body: str, centre: Sequence[float], radius: float) -> None: ...
+    def add_ellipse(self, name: str, body: str, centre: Sequence[float], semi_axes: Sequence[float],
+                    angle: float = 0.0) -> None: ...
     def add_segment(self, name: str, body: str, a: Sequence[float], b: Sequence[float]) -> None: ...
     def add_contact(self, name: str, circle: str, segment: str, law: str = "hertz", stiffness: float = 1e5,
                     exponent: float = 1.5, restitution: float = 1.0, onset_velocity_floor: float = 0.01,
@@ -189,6 +191,7 @@ class GraspEvaluation:
     holds: bool
     hold_force: float  # N, sum of normal forces on the object
     net_force: Array  # N, world
+    net_moment: float  # N m, a non-circular object's net moment about its centre of mass (0 for circles)
     touching: List[str]
     missing_groups: List[str]
     explanation: str

@@ -20,6 +20,9 @@ struct GraspEvaluation {
   bool holds = false;
   double hold_force = 0.0;  // N: F_hold = sum of normal forces of the contacts on the object body
   Eigen::Vector2d net_force = Eigen::Vector2d::Zero();  // N: net contact force (normal + tangential) on the object
+  // N m: for an object with a non-circular contact shape, the net moment of every force
+  // element on it about its centre of mass (a circle's normal forces have none); else 0.
+  double net_moment = 0.0;
   std::vector<std::string> touching;        // contacts on the object above the threshold, model order
   std::vector<std::string> missing_groups;  // required groups without a touching contact
   std::string explanation;                  // names the groups and contacts

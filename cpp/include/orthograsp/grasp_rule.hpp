@@ -18,6 +18,7 @@ struct GraspRule {
   std::vector<GraspGroup> required_groups;  // a grasp needs >= 1 touching contact in EVERY group
   double contact_force_threshold = 0.5;     // N: a contact "touches" above this normal force
   double net_force_ratio = 1e-2;            // |net contact force on object| <= ratio * F_hold
+                                            // (and a non-circular object's |net moment| <= ratio * F_hold * extent)
 };
 
 }  // namespace orthograsp

@@ -105,7 +105,8 @@ class StaticSolver {
   StaticResult solve(const Eigen::VectorXd& q0) const;
 
   // Many starts: the grasp rule's object body (ModelSpec::grasp) is placed with its
-  // centre at each row (x, y) of `starts`, the rest assembled from q0; all distinct
+  // centre at each row (x, y) of `starts` (a third column: also its angle, unless the
+  // object's angle is a fixed coordinate), the rest assembled from q0; all distinct
   // converged points go to StaticResult.minima (each with its GraspEvaluation), the selected one
   // to StaticResult.q and StaticResult.grasp: a point that holds by the rule first, then a stable
   // one, then the lowest KKT residual. Status "converged" with a selected grasp,
