@@ -62,6 +62,8 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
     for sh in rc.shapes.values():
         if sh.type == "circle":
             s.add_circle(sh.name, sh.body, list(sh.a), sh.radius)
+        elif sh.type == "ellipse":
+            s.add_ellipse(sh.name, sh.body, list(sh.a), list(sh.semi_axes), sh.angle)
         else:
             s.add_segment(sh.name, sh.body, list(sh.a), list(sh.b))
     for c in rc.contacts.values():

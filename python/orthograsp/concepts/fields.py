@@ -19,12 +19,14 @@ from .multistart_modes import MULTISTART_MODE_NAMES
 from .units import CONTACT_STIFFNESS, DIMENSIONLESS, OPTIONAL_UNITS, UNITS
 
 __all__ = ["Field", "Section", "SECTIONS", "TOP_LEVEL", "TOP_REQUIRED", "REMOVED", "check_removed", "section", "JOINT_UNITS",
-           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES"]
+           "LAWS", "PROFILES", "LOAD_AXES", "BODY_ROLES", "SHAPE_TYPES", "CONVEX_SHAPE_TYPES"]
 
 BODY_ROLES = ("hand", "orthosis", "object", "ground")
 LAWS = ("hertz", "hunt_crossley", "lankarani_nikravesh", "flores", "gonthier", "zhiying_qishao")
 PROFILES = ("constant", "linear", "smooth")
 LOAD_AXES = ("world", "body")
+SHAPE_TYPES = ("circle", "segment", "ellipse")
+CONVEX_SHAPE_TYPES = ("circle", "ellipse")  # what a contact's `shape` may name
 
 # A unit that depends on the joint a field belongs to: (revolute joint's, prismatic joint's).
 JointUnit = Tuple[str, str]
@@ -162,14 +164,20 @@ SECTIONS: Tuple[Section, ...] = (
     Section("gravity", (Field("vector", VEC2, "acceleration", required=True, doc="[gx, gy], world axes"),),
             doc="every body's weight at its centre of mass"),
     Section("shapes.<name>", (
-        Field("type", STRING, required=True, choices=("circle", "segment")),
+        Field("type", STRING, required=True, choices=SHAPE_TYPES),
         Field("body", STRING, required=True),
         Field("centre", VEC2, "length", required=True), Field("radius", NUMBER, "length", minimum=0,
                                                               exclusive_minimum=True, required=True),
+        Field("semi_axes", VEC2, "length", required=True, doc="[a, b], each > 0"),
+        Field("angle", NUMBER, "angle", default=0.0, doc="of the a axis in the body frame"),
         Field("a", VEC2, "length", required=True), Field("b", VEC2, "length", required=True)),
-        variants={"circle": ("type", "body", "centre", "radius"), "segment": ("type", "body", "a", "b")}),
+        variants={"circle": ("type", "body", "centre", "radius"), "segment": ("type", "body", "a", "b"),
+                  "ellipse": ("type", "body", "centre", "semi_axes", "angle")}),
     Section("contact_law", _law_fields()),
-    Section("contacts.<name>", (Field("circle", STRING, required=True), Field("segment", STRING, required=True))
+    Section("contacts.<name>", (Field("circle", STRING, doc="a circle; or `shape`"),
+                                Field("shape", STRING, doc="a circle or an ellipse; or `circle`"),
+                                Field("segment", STRING, doc="on another body; or `pad`"),
+                                Field("pad", STRING, doc="a circle on another body; or `segment`"))
             + _law_fields()),
     Section("inequalities.<name>", (
         Field("type", STRING, required=True, choices=("point_line_distance", "turn_sine", "contact_gap")),
@@ -222,6 +230,7 @@ SECTIONS: Tuple[Section, ...] = (
         Field("x", NUMBERS, "length", required=True, doc="[start, stop, step] offsets"),
         Field("y", NUMBERS, "length", required=True, doc="[start, stop, step] offsets"),
         Field("keep", STRINGS, default=(), doc="boolean expressions of x, y, dx, dy"),
+        Field("angles", NUMBERS, "angle", doc="object angles each position is tried at (absent: the start's)"),
         Field("search", STRING, choices=MULTISTART_MODE_NAMES))),
     Section("dynamic", (
         Field("t_end", NUMBER, "time", minimum=0, exclusive_minimum=True),

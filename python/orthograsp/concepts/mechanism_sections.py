@@ -10,7 +10,7 @@ from typing import Any, Dict
 
 from . import limits
 from .field_reading import read_field, read_fields
-from .fields import section
+from .fields import CONVEX_SHAPE_TYPES, SHAPE_TYPES, section
 from .joint_stops import joint_stop
 from .reader import FieldReader
 from .resolved import RActuator, RBody, RContact, RHold, RInequality, RJoint, RShape, RSpring
@@ -147,13 +147,19 @@ def read_shapes(r, table, bodies) -> Dict[str, RShape]:
     for name, st in t.items():
         path = f"shapes.{name}"
         st = r.table(st, path)
-        kind = r.string(st, "type", path, ("circle", "segment"))
+        kind = r.string(st, "type", path, SHAPE_TYPES)
         v = read_fields(r, st, path, _SHAPE, variant=kind, skip=("type",))
         body = v["body"]
         if body not in bodies:
             raise r.error(f"{path}.body", f"unknown body '{body}'")
         if kind == "circle":
             out[name] = RShape(name, kind, body, v["centre"], radius=v["radius"])
+        elif kind == "ellipse":
+            semi = v["semi_axes"]
+            for i, x in enumerate(semi):
+                if not x > 0.0:
+                    raise r.error(f"{path}.semi_axes", f"semi-axis {'ab'[i]} must be > 0 (got {x:g} m)")
+            out[name] = RShape(name, kind, body, v["centre"], semi_axes=semi, angle=v["angle"])
         else:
             a, b = v["a"], v["b"]
             if a == b:
@@ -175,8 +181,7 @@ def read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
         path = f"contacts.{name}"
         ct = r.table(ct, path)
         r.keys(ct, path, _CONTACT.names(), _CONTACT.required())
-        circle, segment = (read_field(r, ct, path, _CONTACT.field(key)) for key in ("circle", "segment"))
-        _check_contact_shapes(r, path, shapes, circle, segment)
+        circle, segment = _contact_shapes(r, ct, path, shapes)
         merged = {**base, **ct}  # a contact's own law fields over [contact_law]'s; errors name where each is
         law: Dict[str, Any] = {}
         for f in _LAW_ORDER:
@@ -190,15 +195,36 @@ def read_contacts(r, law_table, table, shapes) -> Dict[str, RContact]:
     return out
 
 
-def _check_contact_shapes(r, path, shapes, circle, segment) -> None:
-    """A contact's shapes exist, are a circle and a segment, and lie on two bodies."""
-    for key, want in (("circle", circle), ("segment", segment)):
+# A contact's two shapes: the convex one (`circle`, or `shape`) and what it meets (`segment`,
+# or `pad`), each key with the shape types it may name.
+_CONTACT_SIDES = ((("circle", ("circle",)), ("shape", CONVEX_SHAPE_TYPES)),
+                  (("segment", ("segment",)), ("pad", ("circle",))))
+
+
+def _a(kind: str) -> str:
+    return ("an " if kind[0] in "aeiou" else "a ") + kind
+
+
+def _contact_shapes(r, ct, path, shapes):
+    """A contact's convex shape and its counterpart: one key of each side given, the shapes
+    known and of a type the key allows, on two bodies."""
+    names = []
+    for (key, kinds), (other, other_kinds) in _CONTACT_SIDES:
+        if key in ct and other in ct:
+            raise r.error(f"{path}.{other}", f"give `{other}` or `{key}`, not both")
+        if key not in ct and other not in ct:
+            raise r.error(path, f"missing field: `{key}` or `{other}`")
+        given, allowed = (key, kinds) if key in ct else (other, other_kinds)
+        want = read_field(r, ct, path, _CONTACT.field(given))
         if want not in shapes:
-            raise r.error(f"{path}.{key}", f"unknown shape '{want}'")
-        if shapes[want].type != key:
-            raise r.error(f"{path}.{key}", f"shape '{want}' is a {shapes[want].type}, not a {key}")
-    if shapes[circle].body == shapes[segment].body:
-        raise r.error(path, "circle and segment are on the same body")
+            raise r.error(f"{path}.{given}", f"unknown shape '{want}'")
+        if shapes[want].type not in allowed:
+            raise r.error(f"{path}.{given}", f"shape '{want}' is {_a(shapes[want].type)}, not "
+                                             f"{' or '.join(_a(k) for k in allowed)}")
+        names.append(want)
+    if shapes[names[0]].body == shapes[names[1]].body:
+        raise r.error(path, "its two shapes are on the same body")
+    return names[0], names[1]
 
 
 def read_inequalities(r, table, contacts, check_point) -> Dict[str, RInequality]:

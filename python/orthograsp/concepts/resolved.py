@@ -87,10 +87,25 @@ class RShape:
     a: Tuple[float, float]
     b: Tuple[float, float] = (0.0, 0.0)
     radius: float = 0.0
+    semi_axes: Tuple[float, float] = (0.0, 0.0)  # ellipses: (a, b), m
+    angle: float = 0.0  # ellipses: the a axis in the body frame, rad
+
+    @property
+    def size(self) -> float:
+        """How big a convex shape is (m): a circle's radius, an ellipse's smaller semi-axis."""
+        return min(self.semi_axes) if self.type == "ellipse" else self.radius
+
+    @property
+    def extent(self) -> float:
+        """The largest distance (m) of a convex shape's boundary from its centre."""
+        return max(self.semi_axes) if self.type == "ellipse" else self.radius
 
 
 @dataclass
 class RContact:
+    """`circle` names the contact's convex shape (a circle or an ellipse: the concept's
+    `circle` or `shape`), `segment` what it meets (a segment, or a pad circle: `segment` or
+    `pad`), as the kernel's contact pair does."""
     name: str
     circle: str
     segment: str

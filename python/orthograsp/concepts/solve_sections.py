@@ -158,6 +158,15 @@ class _GridPoint(dict):
         return self.variables[key]
 
 
+def _start_angles(r, values) -> List[float]:
+    """[static.multistart] angles: a non-empty list of angles, in the angle unit."""
+    path = "static.multistart.angles"
+    if not isinstance(values, list) or not values:
+        raise r.error(path, "expected a non-empty list of angles")
+    factor = r.units.factor("angle")
+    return [r.raw_number(a, f"{path}[{i}]") * factor for i, a in enumerate(values)]
+
+
 def read_static(r, table, variables, contacts, base_object) -> RStatic:
     t = r.table(table, "static")
     v = read_fields(r, t, "static", _STATIC, skip=("continuation", "parameters", "multistart"))
@@ -176,7 +185,7 @@ def read_static(r, table, variables, contacts, base_object) -> RStatic:
                             CONTACT_STIFFNESS)
                   for i, k in enumerate(stages)]
     ms = r.table(t["multistart"], "static.multistart")
-    m = read_fields(r, ms, "static.multistart", _MULTISTART, skip=("x", "y"))
+    m = read_fields(r, ms, "static.multistart", _MULTISTART, skip=("x", "y", "angles"))
     # the grid is given as offsets from [start].object, in the length unit
     dxs = _step_axis(r, ms["x"], "static.multistart.x", "dx").values
     dys = _step_axis(r, ms["y"], "static.multistart.y", "dy").values
@@ -208,6 +217,9 @@ def read_static(r, table, variables, contacts, base_object) -> RStatic:
     if far is not None:  # the object's start positions are lengths like any other
         raise r.error("static.multistart", f"a start at ({far[0]:.3g}, {far[1]:.3g}) m is beyond the bound of "
                                            f"±{limits.MAX_SI['length']:g} m for a length")
+    if "angles" in ms:  # a non-circular object: every position at every angle
+        angles = _start_angles(r, ms["angles"])
+        starts = [(x, y, a) for (x, y) in starts for a in angles]
     if len(starts) > limits.MAX_STARTS:
         raise r.error("static.multistart", f"{len(starts)} starts exceed the limit of {limits.MAX_STARTS}")
     return RStatic(v["backend"], stages, v["fixed"], v["tolerance"], v["kkt_tolerance"], v["constraint_tolerance"],

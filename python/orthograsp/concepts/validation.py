@@ -57,6 +57,11 @@ def _check_fixed(rc: Resolved) -> None:
             raise _error(rc, path, f"'{ref}' is not 'body.x', 'body.y' or 'body.phi'")
         if body not in rc.bodies or body == "ground":
             raise _error(rc, path, f"unknown moving body '{body}'")
+        turning = [s.name for s in rc.shapes.values()
+                   if s.body == body and s.type == "ellipse" and s.semi_axes[0] != s.semi_axes[1]]
+        if comp == "phi" and turning:  # its spin moves its contacts: it is part of the equilibrium
+            raise _error(rc, path, f"body '{body}' carries the ellipse '{turning[0]}', whose angle changes its "
+                                   f"contacts: its angle cannot be fixed")
 
 
 def _joints_of(rc: Resolved, body: str) -> List[str]:

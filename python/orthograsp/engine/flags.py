@@ -85,7 +85,7 @@ def indentation_flags(built: Built, metrics: Optional[GraspMetrics]) -> List[Fla
     if metrics is None:
         return []
     rc = built.rc
-    radii = {s.name: s.radius for s in rc.shapes.values() if s.type == "circle"}
+    radii = {s.name: s.size for s in rc.shapes.values() if s.type in ("circle", "ellipse")}  # an ellipse: its b
     out = []
     for c in metrics.contacts:
         r = radii.get(rc.contacts[c["element"]].circle, math.nan)

@@ -55,7 +55,8 @@ def _squeezed_out(built: Built, minima) -> bool:
     the object's radius beyond the start state's own overlap: the closed hand occupies the
     place where the object was, so the object had to leave. (Where the object is untouched
     its position is neutral and says nothing: the test is on the hand.)"""
-    radii = [s.radius for s in built.rc.shapes.values() if s.body == built.rc.roles.object and s.type == "circle"]
+    radii = [s.size for s in built.rc.shapes.values()
+             if s.body == built.rc.roles.object and s.type in ("circle", "ellipse")]
     if not radii or any(mn.grasp.touching for mn in minima):
         return False
     ix = coordinate_index(built.model, f"{built.rc.roles.object}.x")

@@ -42,8 +42,10 @@ def stiffness_stages(built: Built) -> List[float]:
 
 def start_grid(built: Built) -> np.ndarray:
     """The static multistart's object positions, one (x, y) row each (offsets from
-    [start].object, kept by the concept's keep rules)."""
-    return np.asarray(built.rc.static.starts, dtype=float).reshape(-1, 2)
+    [start].object, kept by the concept's keep rules), or (x, y, angle) rows with
+    [static.multistart] angles."""
+    starts = built.rc.static.starts
+    return np.asarray(starts, dtype=float).reshape(-1, len(starts[0]))
 
 
 def _fixed_coordinates(built: Built) -> List[int]:
