@@ -11,7 +11,7 @@ from typing import Dict, Optional, Sequence
 import numpy as np
 
 import matplotlib.pyplot as plt
-from matplotlib.patches import Circle, Polygon
+from matplotlib.patches import Circle, Ellipse, Polygon
 
 from .. import _core
 from ..concepts.planar import rotation
@@ -31,8 +31,8 @@ def _extent(rc, model, q, obj: str) -> np.ndarray:
     for sh in rc.shapes.values():
         o, a = body_frame(rc, model, q, sh.body)
         c = o + rotation(a) @ np.asarray(sh.a)
-        if sh.type == "circle":
-            pts += [c - sh.radius, c + sh.radius]
+        if sh.type in ("circle", "ellipse"):
+            pts += [c - sh.extent, c + sh.extent]
         else:
             pts += [c, o + rotation(a) @ np.asarray(sh.b)]
     pts = 1e3 * np.array(pts)
@@ -70,7 +70,12 @@ def draw_configuration(ax, built, q, contacts: Optional[Sequence[Dict]] = None, 
         else:
             c = (o + rotation(a) @ np.asarray(sh.a)) * k
             col = body_colour(rc.bodies[sh.body]) if sh.body != obj or rc.bodies[obj].colour else ROLE_COLOURS["object"]
-            ax.add_patch(Circle(c, sh.radius * k, facecolor=col, edgecolor="#08519c", alpha=0.5, zorder=1))
+            if sh.type == "ellipse":
+                ax.add_patch(Ellipse(c, 2 * sh.semi_axes[0] * k, 2 * sh.semi_axes[1] * k,
+                                     angle=float(np.degrees(a + sh.angle)), facecolor=col, edgecolor="#08519c",
+                                     alpha=0.5, zorder=1))
+            else:
+                ax.add_patch(Circle(c, sh.radius * k, facecolor=col, edgecolor="#08519c", alpha=0.5, zorder=1))
     for c in contacts or []:
         if c.get("normal_force_N", 0.0) <= 0 or "force_on_object_N" not in c:
             continue

@@ -17,7 +17,8 @@ from ..concepts.planar import rotation
 from ..engine import STATIC_TIME
 from .colours import ROLE_COLOURS, body_colour
 
-__all__ = ["BodyShape", "JointMark", "SegmentShape", "ObjectCircle", "ForceArrow", "Scene", "state_scene",
+__all__ = ["BodyShape", "JointMark", "SegmentShape", "ObjectCircle", "ObjectEllipse", "PadCircle", "ForceArrow",
+           "Scene", "state_scene",
            "body_frame", "body_role", "outline_world", "configuration_extent", "scene_extent"]
 
 
@@ -52,6 +53,30 @@ class ObjectCircle:
 
 
 @dataclass(frozen=True)
+class ObjectEllipse:
+    name: str
+    body: str
+    centre: np.ndarray  # mm
+    semi_axes: Tuple[float, float]  # mm, (a, b)
+    angle: float  # rad, world: the a axis
+
+    def outline(self, n: int = 96) -> np.ndarray:
+        """(n, 2) mm, world: points around the boundary."""
+        t = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+        local = np.stack([self.semi_axes[0] * np.cos(t), self.semi_axes[1] * np.sin(t)], axis=1)
+        return self.centre + local @ rotation(self.angle).T
+
+
+@dataclass(frozen=True)
+class PadCircle:
+    """A circle on the hand or the orthosis that an object's shape meets (a contact's pad)."""
+    name: str
+    body: str
+    centre: np.ndarray  # mm
+    radius: float  # mm
+
+
+@dataclass(frozen=True)
 class ForceArrow:
     name: str  # the contact's or the fixation's name
     point: np.ndarray  # mm, where the force acts
@@ -64,7 +89,7 @@ class ForceArrow:
 class Scene:
     bodies: List[BodyShape] = field(default_factory=list)
     joints: List[JointMark] = field(default_factory=list)
-    shapes: List[Union[SegmentShape, ObjectCircle]] = field(default_factory=list)  # in the concept's order
+    shapes: List[Union[SegmentShape, ObjectCircle, ObjectEllipse, PadCircle]] = field(default_factory=list)  # concept order
     contact_arrows: List[ForceArrow] = field(default_factory=list)
     interface_arrows: List[ForceArrow] = field(default_factory=list)
 
@@ -86,7 +111,8 @@ def body_role(rc, name: str) -> str:
         return "ground"
     if name == rc.roles.object:
         return "object"
-    hand = {sh.body for sh in rc.shapes.values() if sh.type == "segment"}  # contact surfaces: the hand
+    pads = {c.segment for c in rc.contacts.values()}  # what the object's shapes meet: the hand's surfaces
+    hand = {sh.body for sh in rc.shapes.values() if sh.type == "segment" or sh.name in pads}
     return "hand" if name in hand else "orthosis"
 
 
@@ -109,9 +135,9 @@ def configuration_extent(built, q, margin_mm: float = 8.0, interfaces: Optional[
             pts += list(outline_world(rc, model, q, name))
     for sh in rc.shapes.values():
         o, a = body_frame(rc, model, q, sh.body)
-        if sh.type == "circle":
+        if sh.type in ("circle", "ellipse"):
             c = (o + rotation(a) @ np.asarray(sh.a)) * 1e3
-            r = sh.radius * 1e3
+            r = sh.extent * 1e3
             pts += [c + [r, r], c - [r, r]]
         else:
             pts += [(o + rotation(a) @ np.asarray(sh.a)) * 1e3, (o + rotation(a) @ np.asarray(sh.b)) * 1e3]
@@ -127,6 +153,7 @@ def state_scene(built, q, t: float = STATIC_TIME, v=None, onset=None,
     rc, model = built.rc, built.model
     q = np.asarray(q, dtype=float)
     obj = rc.roles.object
+    pads = {c.segment for c in rc.contacts.values() if rc.shapes[c.segment].type == "circle"}
     scene = Scene()
     for name, body in rc.bodies.items():
         if not body.outline or name == obj:
@@ -142,9 +169,15 @@ def state_scene(built, q, t: float = STATIC_TIME, v=None, onset=None,
         if sh.type == "segment":
             scene.shapes.append(SegmentShape(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
                                              (o + rotation(a) @ np.asarray(sh.b)) * 1e3))
+        elif sh.type == "ellipse":
+            scene.shapes.append(ObjectEllipse(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
+                                              (sh.semi_axes[0] * 1e3, sh.semi_axes[1] * 1e3), a + sh.angle))
         elif sh.body == obj:
             scene.shapes.append(ObjectCircle(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
                                              sh.radius * 1e3))
+        elif sname in pads:
+            scene.shapes.append(PadCircle(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
+                                          sh.radius * 1e3))
     if v is None:
         reports = _core.contact_reports(model, t, q)
     else:
@@ -172,6 +205,8 @@ def scene_extent(scene: Scene, force_scale_mm_per_N: float, margin_mm: float = 8
     for sh in scene.shapes:
         if isinstance(sh, SegmentShape):
             pts += [sh.a, sh.b]
+        elif isinstance(sh, ObjectEllipse):
+            pts += [sh.centre + max(sh.semi_axes), sh.centre - max(sh.semi_axes)]
         else:
             pts += [sh.centre + sh.radius, sh.centre - sh.radius]
     for a in scene.contact_arrows + scene.interface_arrows:

@@ -7,12 +7,13 @@ at a limit get the class `at-limit`. One design is one `<g class="design">`; the
 pinned designs as further groups in the same coordinates."""
 from __future__ import annotations
 
+import math
 from html import escape
 from typing import Iterable, Optional, Sequence
 
 import numpy as np
 
-from .scene import ObjectCircle, Scene, SegmentShape, scene_extent
+from .scene import ObjectCircle, ObjectEllipse, PadCircle, Scene, SegmentShape, scene_extent
 
 __all__ = ["scene_group", "scene_svg", "CONTACT_COLOUR", "SKIN_COLOUR"]
 
@@ -45,6 +46,11 @@ def scene_group(scene: Scene, force_scale_mm_per_N: float = 0.5, at_limit: Itera
         if isinstance(sh, ObjectCircle):
             parts.append(f'<circle {_attr(data_kind="object", data_name=sh.name)} cx="{sh.centre[0]:.4f}" '
                          f'cy="{-sh.centre[1]:.4f}" r="{sh.radius:.4f}" class="object"/>')
+        elif isinstance(sh, ObjectEllipse):  # the page's y points down: the turn is clockwise there
+            cx, cy = sh.centre[0], -sh.centre[1]
+            parts.append(f'<ellipse {_attr(data_kind="object", data_name=sh.name)} cx="{cx:.4f}" cy="{cy:.4f}" '
+                         f'rx="{sh.semi_axes[0]:.4f}" ry="{sh.semi_axes[1]:.4f}" '
+                         f'transform="rotate({-math.degrees(sh.angle):.4f} {cx:.4f} {cy:.4f})" class="object"/>')
     for body in scene.bodies:
         pts = " ".join(_xy(p) for p in body.points)
         tag = "polygon" if len(body.points) >= 3 else "polyline"
@@ -56,6 +62,9 @@ def scene_group(scene: Scene, force_scale_mm_per_N: float = 0.5, at_limit: Itera
             a, b = _xy(sh.a).split(","), _xy(sh.b).split(",")
             parts.append(f'<line {_attr(data_kind="segment", data_name=sh.name)} x1="{a[0]}" y1="{a[1]}" '
                          f'x2="{b[0]}" y2="{b[1]}" class="segment"/>')
+        elif isinstance(sh, PadCircle):
+            parts.append(f'<circle {_attr(data_kind="pad", data_name=sh.name)} cx="{sh.centre[0]:.4f}" '
+                         f'cy="{-sh.centre[1]:.4f}" r="{sh.radius:.4f}" class="segment" fill="none"/>')
     for j in scene.joints:
         cls = "joint at-limit" if j.name in limit else "joint"
         parts.append(f'<circle {_attr(data_kind="joint", data_name=j.name)} cx="{j.point[0]:.4f}" '
