@@ -133,7 +133,7 @@ void bind_result(py::module_& m) {
       .def_readonly("minima", &StaticResult::minima, "the distinct minima of a multistart")
       .def_readonly("warm_start", &StaticResult::warm_start, "WarmStartOutcome")
       .def_readonly("multistart_q0", &StaticResult::multistart_q0, "q0 of the multistart (for a warm fallback)")
-      .def_readonly("multistart_starts", &StaticResult::multistart_starts, "(k, 2) starts of the multistart")
+      .def_readonly("multistart_starts", &StaticResult::multistart_starts, "(k, 2) starts of the multistart, or (k, 3) with the object's angle")
       .def("__repr__", [](const StaticResult& r) {
         return "<StaticResult " + std::string(to_string(r.status)) + ": " + r.reason + ">";
       });

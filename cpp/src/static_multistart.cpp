@@ -400,7 +400,8 @@ void check_multistart_arguments(const Model& model, const StaticOptions& options
   if (q0.size() != model.num_coordinates())
     throw std::invalid_argument("StaticSolver.solve_multistart: expected " + std::to_string(model.num_coordinates()) +
                                 " coordinates, got " + std::to_string(q0.size()));
-  if (starts.cols() != 2) throw std::invalid_argument("StaticSolver.solve_multistart: starts must be (k, 2)");
+  if (starts.cols() != 2 && starts.cols() != 3)
+    throw std::invalid_argument("StaticSolver.solve_multistart: starts must be (k, 2), or (k, 3) with the object's angle");
   if (!q0.allFinite() || !starts.allFinite())
     throw std::invalid_argument("StaticSolver.solve_multistart: non-finite q0 or starts");
   const int num_starts = static_cast<int>(starts.rows());

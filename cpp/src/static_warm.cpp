@@ -42,7 +42,7 @@ StaticResult StaticSolver::solve_warm(const StaticResult& previous, const Eigen:
     }
   }
   if (fallback_starts.size() == 0) fallback_starts = previous.multistart_starts;
-  const bool can_fall_back = fallback_q0.size() == n && fallback_starts.rows() > 0 && fallback_starts.cols() == 2;
+  const bool can_fall_back = fallback_q0.size() == n && fallback_starts.rows() > 0 && (fallback_starts.cols() == 2 || fallback_starts.cols() == 3);
   auto fall_back = [&](const std::string& why, const std::map<std::string, double>& spent) {
     if (!can_fall_back)
       throw std::invalid_argument("StaticSolver.solve_warm: " + why +

@@ -186,3 +186,70 @@ def test_bad_shapes_and_contacts_name_the_field(tmp_path, shape, extra, field, r
     with pytest.raises(ConceptError) as err:
         build(load_concept(path), "static")
     assert err.value.path == field and reason in err.value.reason, (err.value.path, err.value.reason)
+
+
+def test_grasp_rule_asks_a_turning_object_for_moment_balance():
+    # a tilted egg pressed equally by both plates: no net force (point symmetry), but a net
+    # moment; at the equilibrium the moment is gone (1e-9 N m)
+    s = plates_spec()
+    s.set_grasp_rule("egg", {"plates": ["floor", "ceiling"]})
+    model = og.Model(s)
+    tilted = plates_start(model, math.radians(30.0))
+    g = og.evaluate_grasp(model, og.STATIC_TIME, tilted)
+    assert np.linalg.norm(g.net_force) <= 1e-9 * g.hold_force
+    assert abs(g.net_moment) > 1e-3 and g.verdict == og.GraspVerdict.Unbalanced and "net moment" in g.explanation
+    settled_q = plates_static(model, tilted).q
+    g = og.evaluate_grasp(model, og.STATIC_TIME, settled_q)
+    assert g.holds and abs(g.net_moment) <= 1e-9, g.explanation
+    circle = og.evaluate_grasp(og.Model(pressed_circle_spec()), og.STATIC_TIME, np.array([0.0, 0.0199, 0.3]))
+    assert circle.net_moment == 0.0  # a circle's verdict does not look at moments
+
+
+def pressed_circle_spec() -> og.ModelSpec:
+    s = og.ModelSpec("disk")
+    s.add_body("disk", 0.01, 1e-6)
+    s.add_circle("disk_shape", "disk", [0.0, 0.0], 0.02)
+    s.add_segment("floor", "ground", [-0.1, 0.0], [0.1, 0.0])
+    s.add_contact("floor", "disk_shape", "floor", stiffness=K, exponent=N)
+    s.set_grasp_rule("disk", {"floor": ["floor"]})
+    return s
+
+
+def oval_variant(tmp_path) -> str:
+    return with_object(tmp_path, '[shapes.object]\ntype = "ellipse"\nbody = "object"\ncentre = [0, 0]\n'
+                                 'semi_axes = [40, 27]\nangle = 10\n', free_spin=True)
+
+
+def test_multistart_tries_each_position_at_each_angle(tmp_path):
+    path = oval_variant(tmp_path)
+    text = open(path).read()
+    end = text.index("\n", text.index("[static.multistart]")) + 1
+    text = text[:end] + "angles = [0, 90]\n" + text[end:]
+    open(path, "w").write(text)
+    built = build(load_concept(path), "static")
+    from orthograsp.engine.options import start_grid
+    starts = start_grid(built)
+    plain = start_grid(build(load_concept("exemplary"), "static"))
+    assert starts.shape == (2 * len(plain), 3)
+    assert np.array_equal(starts[::2, :2], plain) and set(np.round(np.degrees(starts[:, 2]), 9)) == {0.0, 90.0}
+    res = evaluate(load_concept(path), "static")
+    assert res.success, res.reason
+    assert np.asarray(res.raw.multistart_starts).shape[1] == 3
+
+
+def test_pictures_draw_the_ellipse_turned_with_its_body(tmp_path):
+    from orthograsp.views.scene import ObjectEllipse, state_scene
+    from orthograsp.views.svg import scene_group
+    built = build(load_concept(oval_variant(tmp_path)), "static")
+    q = np.array(built.q0, dtype=float)
+    i = built.model.coordinate_index("object")
+    q[i + 2] = 0.5
+    (ellipse,) = [sh for sh in state_scene(built, q).shapes if isinstance(sh, ObjectEllipse)]
+    assert ellipse.semi_axes == pytest.approx((40.0, 27.0)) and ellipse.angle == pytest.approx(0.5 + math.radians(10))
+    outline = ellipse.outline()
+    local = (outline - ellipse.centre) @ np.array([[math.cos(ellipse.angle), -math.sin(ellipse.angle)],
+                                                   [math.sin(ellipse.angle), math.cos(ellipse.angle)]])
+    assert np.allclose((local[:, 0] / 40) ** 2 + (local[:, 1] / 27) ** 2, 1.0)
+    svg = scene_group(state_scene(built, q))
+    assert '<ellipse data-kind="object" data-name="object"' in svg
+    assert f"rotate({-math.degrees(0.5 + math.radians(10)):.4f}" in svg
