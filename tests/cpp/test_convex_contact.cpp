@@ -199,7 +199,9 @@ TEST(ConvexContact, EllipseNearestPointMatchesABruteForceSearch) {
       const auto e = detail::ellipse_nearest(a, b, detail::Vec<double>{p.x(), p.y()});
       CHECK_NEAR(e.signed_distance, reference_signed_distance(a, b, p), 1e-12)
           << "a " << a << " b " << b << " point " << p.transpose();
-      CHECK_NEAR(e.signed_distance, s, 1e-12) << "built on its normal line at distance " << s;
+      // within the smallest radius of curvature the point's own normal line gives the nearest point
+      const double curvature_radius = std::min(a, b) * std::min(a, b) / std::max(a, b);
+      if (s > -curvature_radius) CHECK_NEAR(e.signed_distance, s, 1e-12) << "built on its normal line at distance " << s;
     }
     // on an axis: the quadrant reduction's special cases
     for (const Eigen::Vector2d p : {Eigen::Vector2d(0.0, 0.05), Eigen::Vector2d(0.05, 0.0), Eigen::Vector2d(0.0, -0.004),
@@ -341,7 +343,7 @@ TEST(ConvexContact, ElasticForceActsAtTheContactPointAlongTheNormal) {
     only.contacts = {m.spec().contacts[0]};
     only.inequalities.clear();
     const Model one(only);
-    const ContactReport r = contact_reports(one, 0.0, s.q, VectorXd::Zero(s.q.size()), s.onset)[0];
+    const ContactReport r = contact_reports(one, 0.0, s.q, VectorXd::Zero(s.q.size()), VectorXd())[0];
     if (!r.active()) continue;
     const VectorXd f = -potential_gradient(one, 0.0, s.q);
     const Eigen::Vector2d F = r.normal_force * r.normal;
