@@ -134,7 +134,7 @@ def test_bad_inputs_raise():
     with pytest.raises(ValueError):
         solver.solve(np.array([np.nan, 0.0, 0.0]))
     with pytest.raises(ValueError):
-        solver.solve_multistart(np.zeros(3), np.zeros((2, 3)))
+        solver.solve_multistart(np.zeros(3), np.zeros((2, 4)))  # x, y and the angle at most
     no_object = og.StaticSolver(og.Model(disk_on_segment_spec(stiffness=1e6, exponent=1.5)), disk_options())
     with pytest.raises(og.ModelError, match="object"):
         no_object.solve_multistart(np.zeros(3), np.zeros((1, 2)))
