@@ -16,6 +16,7 @@ void bind_grasp(pybind11::module_& m);
 void bind_result(pybind11::module_& m);
 void bind_dynamic(pybind11::module_& m);
 void bind_static(pybind11::module_& m);
+void bind_escape(pybind11::module_& m);
 
 // "body/point" -> PointRef; throws ModelError on a malformed reference.
 orthograsp::PointRef parse_point(const std::string& ref);

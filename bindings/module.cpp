@@ -24,4 +24,5 @@ PYBIND11_MODULE(_core, m) {
   orthograsp_bindings::bind_result(m);
   orthograsp_bindings::bind_dynamic(m);
   orthograsp_bindings::bind_static(m);
+  orthograsp_bindings::bind_escape(m);
 }

@@ -9,6 +9,7 @@
 #include "orthograsp/model.hpp"
 #include "detail/load_force.hpp"
 #include "message_text.hpp"
+#include "static/loaded_grasp.hpp"
 
 namespace orthograsp {
 
@@ -94,6 +95,17 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
 
 GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                const Eigen::VectorXd& onset) {
+  return evaluate_grasp_with_object_force(model, t, q, v, onset, nullptr);
+}
+
+GraspEvaluation evaluate_grasp_with_object_force(const Model& model, double t, const Eigen::VectorXd& q,
+                                                 const Eigen::Vector2d& force) {
+  return evaluate_grasp_with_object_force(model, t, q, VectorXd::Zero(q.size()), VectorXd(), &force);
+}
+
+GraspEvaluation evaluate_grasp_with_object_force(const Model& model, double t, const Eigen::VectorXd& q,
+                                                 const Eigen::VectorXd& v, const Eigen::VectorXd& onset,
+                                                 const Eigen::Vector2d* object_force) {
   if (onset.size() != 0 && onset.size() != static_cast<Eigen::Index>(model.contacts().size()))
     throw std::invalid_argument("evaluate_grasp: onset must have one value per contact pair (" +
                                 std::to_string(model.contacts().size()) + ") or none");
@@ -129,6 +141,7 @@ GraspEvaluation evaluate_grasp(const Model& model, double t, const Eigen::Vector
   }
   // The object carries its loads and weight: the contacts balance them, not zero.
   add_external_force(model, t, q, idx.object, e.net_force);
+  if (object_force != nullptr) e.net_force += *object_force;  // a load outside the model (escape force)
   for (size_t g = 0; g < idx.groups.size(); ++g) {
     bool any = false;
     for (int c : idx.groups[g]) any = any || touching[c];
