@@ -1,10 +1,10 @@
 // Newton corrector of the equilibrium under a load, working set held (static/load_corrector.hpp).
-// A null-space step like the fast multistart's Newton (static_newton.cpp), but without a
-// line search or a shift: the continuation predicts the point, so a full Newton step from
-// there converges quadratically or the step was too long. A reduced Hessian that is not
-// positive definite, a step longer than a millimetre or a radian (scaled
-// unit) or grows fourfold from one iteration to the next fail the correction, and the
-// continuation shortens its step.
+// A null-space step like the fast multistart's Newton (static_newton.cpp), without its
+// shift or trust region: the continuation predicts the point, so Newton from there
+// converges, with an l1-merit line search for the steps over a contact that opens or
+// closes. A reduced Hessian that is not positive definite (no stable equilibrium along the
+// working set), a step longer than a millimetre or a radian (scaled unit), or a line search
+// that finds no decrease fail the correction, and the continuation shortens its step.
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -56,7 +56,6 @@ Correction LoadCorrector::newton(double force, LoadPoint& pt, int max_iterations
   const VectorXd& lo = pr.inequality_lower();
   const VectorXd& up = pr.inequality_upper();
   const double closure_tol = 1e-2 * options_.constraint_tolerance / options_.length_scale;
-  double previous_step = std::numeric_limits<double>::infinity();
   for (int it = 0; it < max_iterations; ++it) {
     ++iterations;
     const VectorXd& x = pt.x;
@@ -143,11 +142,32 @@ Correction LoadCorrector::newton(double force, LoadPoint& pt, int max_iterations
       }
       return Correction::Converged;
     }
-    const double step = amax(dx);
-    if (!(step <= kMaxStep)) return Correction::NotConverged;
-    if (it >= 2 && step > 4.0 * previous_step && step > 1e3 * tolerance_) return Correction::NotConverged;
-    previous_step = step;
-    pt.x += dx;
+    if (!(amax(dx) <= kMaxStep)) return Correction::NotConverged;
+    // Damped: an l1 merit (energy with the load, plus the working rows' violation) must
+    // fall (Armijo). A contact that opens or closes within the step has a Hessian that
+    // jumps (Hertz: its stiffness ~ delta^(n-1) -> 0), where full Newton steps cycle.
+    const double nu = 2.0 * amax(y) + 1e-6;
+    auto merit = [&](const VectorXd& xt) {
+      double v = pr.objective(xt) - force * load_.dot(xt);
+      if (me > 0) v += nu * pr.equalities(xt).lpNorm<1>();
+      if (!work.empty()) {
+        const VectorXd h = pr.inequalities(xt);
+        for (int k : work) v += nu * std::abs(h[k] - (pt.side[k] < 0 ? lo[k] : up[k]));
+      }
+      return v;
+    };
+    const double merit0 = merit(x);
+    const double noise = 64.0 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit0));
+    const double decrease = std::min(grad.dot(dx) - nu * c.lpNorm<1>(), -1e-16);
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 30 && !accepted; ++k) {
+      const double m = merit(x + alpha * dx);
+      accepted = std::isfinite(m) && m <= merit0 + 1e-4 * alpha * decrease + noise;
+      if (!accepted) alpha *= 0.5;
+    }
+    if (!accepted) return Correction::NotConverged;
+    pt.x += alpha * dx;
     pt.lambda = lambda;
     pt.mu = mu;
   }

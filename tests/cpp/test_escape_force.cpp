@@ -21,6 +21,7 @@
 #include "orthograsp/escape.hpp"
 #include "orthograsp/grasp.hpp"
 #include "orthograsp/static_solver.hpp"
+#include "orthograsp/static_time.hpp"
 #include "static/loaded_grasp.hpp"
 
 using namespace orthograsp;
