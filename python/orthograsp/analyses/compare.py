@@ -31,7 +31,7 @@ from ..io.output_paths import inside
 from .run_columns import STATE_COLUMNS
 from .sweep import sweep
 
-__all__ = ["compare", "parse_compare_grid", "rank", "write_compare_md"]
+__all__ = ["compare", "parse_compare_grid", "rank", "rank_rule", "write_compare_md", "RANK_BY"]
 
 Grid = Mapping[str, Tuple[float, float, int]]
 
@@ -67,12 +67,20 @@ def _case_labels(df, names: Sequence[str]) -> List[str]:
 def compare(concepts: Sequence[Union[str, Path, Concept]], *,
             grids: Optional[Mapping[Optional[str], Grid]] = None, models: Sequence[str] = ("static", "dynamic"),
             out: Union[str, Path], jobs: int = 1, scheduler: Optional[str] = None, progress: bool = True,
-            figures: bool = True, measured=None, uncertainty: Optional[Mapping] = None) -> "pd.DataFrame":  # noqa: F821
+            figures: bool = True, measured=None, uncertainty: Optional[Mapping] = None,
+            rank_by: str = "F_pull_N") -> "pd.DataFrame":  # noqa: F821
     """Sweep every concept for every model kind; write compare.csv/.png and COMPARE.md.
     `measured`: a measured table (analyses/measured.py) drawn and reported beside the cases;
     `uncertainty`: run_uncertainty's dists, samples, seed and requirements
-    (analyses/uncertainty.py): the static cases under uncertainty, and a ranking under it."""
+    (analyses/uncertainty.py): the static cases under uncertainty, and a ranking under it.
+    `rank_by`: the metric that ranks concepts holding equally often (:data:`RANK_BY`);
+    F_escape_min_N adds the escape metrics to the static sweeps."""
     import pandas as pd
+
+    if rank_by not in RANK_BY:
+        raise ValueError(f"--rank-by: unknown metric '{rank_by}' ({', '.join(RANK_BY)})")
+    if rank_by == "F_escape_min_N" and "static" not in models:
+        raise ValueError("--rank-by F_escape_min_N needs the static model (--models static[,dynamic])")
 
     loaded = [c if isinstance(c, Concept) else load_concept(c) for c in concepts]
     if len(loaded) < 2:
@@ -114,14 +122,15 @@ def compare(concepts: Sequence[Union[str, Path, Concept]], *,
     for c in loaded:
         for m in models:
             # cold: each concept's case solved on its own, so the comparison's numbers are the cases' own
+            optional = RANK_BY[rank_by] if m == "static" else ()
             df = sweep(c, m, grid=plans[c.name], out=run_dirs[c.name] / m, jobs=jobs, scheduler=scheduler,
-                       progress=progress, cold=True)
+                       progress=progress, cold=True, metrics=optional)
             swept = list(plans[c.name])
             df.insert(0, "case", _case_labels(df, swept))
             df.insert(0, "concept", c.name)
             frames.append(df)
     table = pd.concat(frames, ignore_index=True, sort=False)  # a metric one concept lacks: empty
-    for col in ("F_hold_N", "F_pull_N", "torque_ratio"):
+    for col in ("F_hold_N", "F_pull_N", "torque_ratio") + (("F_escape_min_N",) if rank_by == "F_escape_min_N" else ()):
         if col not in table:
             table[col] = math.nan
     table["touching"] = table["touching"].fillna("")
@@ -150,6 +159,7 @@ def compare(concepts: Sequence[Union[str, Path, Concept]], *,
                  for c in loaded}
         table.attrs["uncertainty"] = run_uncertainty(out, loaded, cases, jobs=jobs, scheduler=scheduler, **uncertainty)
         extra = list(extra) + table.attrs["uncertainty"]["lines"]
+    table.attrs["rank_by"] = rank_by
     write_compare_md(table, out / "COMPARE.md", loaded, extra)
     return table
 
@@ -175,12 +185,27 @@ def _atomic_csv(df, path: Path) -> None:
 
 
 # ---- ranking --------------------------------------------------------------------------------------
+# What ranks concepts that hold equally often: metric -> the optional metric sets it needs.
+RANK_BY = {"F_pull_N": (), "F_escape_min_N": ("escape",)}
 RANK_RULE = ("ranked by the share of cases that hold the object (every model kind), then by the mean F_pull of "
              "the cases that hold (static model where it ran, else dynamic)")
 
 
+def rank_rule(rank_by: str = "F_pull_N") -> str:
+    if rank_by == "F_escape_min_N":
+        return ("ranked by the share of cases that hold the object (every model kind), then by the mean of the "
+                "static cases' smallest escape force over 36 in-plane pull directions (F_escape_min, frictionless, "
+                "docs/holding.md)")
+    return RANK_RULE
+
+
+def _rank_by(table) -> str:
+    return table.attrs.get("rank_by", "F_pull_N")
+
+
 def rank(table) -> List[Dict[str, object]]:
-    """One summary per concept, best first (the rule: RANK_RULE)."""
+    """One summary per concept, best first (the rule: :func:`rank_rule` of the table's rank_by)."""
+    rank_by = _rank_by(table)
     out = []
     for name, sub in table.groupby("concept", sort=False):
         held = sub[sub["success"]]
@@ -197,7 +222,10 @@ def rank(table) -> List[Dict[str, object]]:
             "static_dynamic_max_rel_diff": agreement,
             "failed": [f"{r['model']} {r['case']}: {r['status']}" for _, r in sub[~sub["success"]].iterrows()],
         })
-    out.sort(key=lambda s: (-s["share_held"], -(s["F_pull_mean_N"] if math.isfinite(s["F_pull_mean_N"]) else -1)))
+        if rank_by == "F_escape_min_N":
+            out[-1]["F_escape_min_mean_N"] = _mean(held[held["model"] == "static"]["F_escape_min_N"])
+    key = "F_escape_min_mean_N" if rank_by == "F_escape_min_N" else "F_pull_mean_N"
+    out.sort(key=lambda s: (-s["share_held"], -(s[key] if math.isfinite(s[key]) else -1)))
     return out
 
 
@@ -236,7 +264,7 @@ def write_compare_md(table, path: Path, concepts: Sequence[Concept], extra: Sequ
     models = ", ".join(sorted(set(table["model"])))
     lines = ["# Concepts compared", "",
              f"{len(ranking)} concepts, model kinds: {models}; {len(table)} solves in all. The concepts are "
-             f"{RANK_RULE}.", "", "## Ranking", "",
+             f"{rank_rule(_rank_by(table))}.", "", "## Ranking", "",
              "| rank | concept | held | F_hold [N] mean (min-max) | F_pull [N] mean | torque ratio mean | "
              "contacts mean | static vs dynamic F_hold |",
              "|---|---|---|---|---|---|---|---|"]
@@ -246,6 +274,9 @@ def write_compare_md(table, path: Path, concepts: Sequence[Concept], extra: Sequ
         lines.append(f"| {i} | {s['concept']} | {s['held']}/{s['cases']} | {f_hold} | {_f(s['F_pull_mean_N'])} | "
                      f"{_f(s['torque_ratio_mean'], '{:.3f}')} | {_f(s['contacts_mean'], '{:.1f}')} | "
                      f"{_f(100 * s['static_dynamic_max_rel_diff'], '{:.2g} %')} |")
+    if _rank_by(table) == "F_escape_min_N":
+        lines += ["", "Escape force (static cases that hold, mean of each case's weakest pull direction): " + "; ".join(
+            f"{s['concept']} {_f(s['F_escape_min_mean_N'])} N" for s in ranking) + "."]
     ratios = _ratio_names(concepts)
     lines += ["", "The torque ratio of each concept is the moment about its second finger joint over that about its "
               "first, of the contacts beyond each: " + "; ".join(

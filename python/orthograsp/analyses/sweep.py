@@ -55,6 +55,7 @@ import numpy as np
 from ..concepts import Concept, ConceptError, limits, load_concept
 from ..concepts.grid import parse_axis, parse_bounds
 from ..engine.columns import metric_columns as concept_metric_columns
+from ..engine.columns import optional_metric_columns
 from ..engine import DesignPoint
 from ..io.parquet_rows import ParquetRows
 from ..io.run_store import RunStore, RunStoreError, check_manifest
@@ -164,10 +165,11 @@ def parse_range(items: Iterable[str]) -> Dict[str, Tuple[float, float]]:
 
 
 # ---- one case -----------------------------------------------------------------------------------
-def metric_columns(concept: Concept) -> List[str]:
+def metric_columns(concept: Concept, metrics: Sequence[str] = ()) -> List[str]:
     """The columns after ``success`` of a sweep's rows: the concept's metric columns
-    (engine.columns), then solve_time_s and flags."""
-    return concept_metric_columns(concept.resolve("static")) + TRAILING_COLUMNS
+    (engine.columns), those of the optional metric sets `metrics` (e.g. "escape"), then
+    solve_time_s and flags."""
+    return concept_metric_columns(concept.resolve("static")) + optional_metric_columns(metrics) + TRAILING_COLUMNS
 
 
 def evaluate_case(concept: Concept, model: str, values: Mapping[str, float],
@@ -179,9 +181,13 @@ def evaluate_case(concept: Concept, model: str, values: Mapping[str, float],
 
 
 # ---- the sweep --------------------------------------------------------------------------------
-def _manifest(concept: Concept, model: str, plan: SweepPlan, sets: Mapping[str, float]) -> Dict[str, Any]:
-    return {"design": design_record(concept), "model": model, "plan": plan.kind, "parameters": list(plan.names),
-            "set": dict(sorted(sets.items())), "cases": [list(c) for c in plan.cases]}
+def _manifest(concept: Concept, model: str, plan: SweepPlan, sets: Mapping[str, float],
+              metrics: Sequence[str] = ()) -> Dict[str, Any]:
+    out = {"design": design_record(concept), "model": model, "plan": plan.kind, "parameters": list(plan.names),
+           "set": dict(sorted(sets.items())), "cases": [list(c) for c in plan.cases]}
+    if metrics:  # only when asked, so the manifests of runs without them stay as they were
+        out["metrics"] = list(metrics)
+    return out
 
 
 def read_results(directory: Union[str, Path]) -> "pd.DataFrame":  # noqa: F821
@@ -222,13 +228,14 @@ def sweep(concept: Union[str, Path, Concept], model: str = "static", *,
           sample: Optional[int] = None, ranges: Optional[Mapping[str, Tuple[float, float]]] = None,
           seed: Optional[int] = None, sets: Optional[Mapping[str, float]] = None,
           out: Union[str, Path], jobs: int = 1, scheduler: Optional[str] = None,
-          progress: bool = True, cold: bool = False, pool: str = POOLS[0]) -> "pd.DataFrame":  # noqa: F821
+          progress: bool = True, cold: bool = False, pool: str = POOLS[0],
+          metrics: Sequence[str] = ()) -> "pd.DataFrame":  # noqa: F821
     """Run (or continue) a sweep into `out` (:func:`run_sweep`); returns its rows in plan
     order as a DataFrame."""
     import pandas as pd
 
     run = run_sweep(concept, model, grid=grid, sample=sample, ranges=ranges, seed=seed, sets=sets, out=out,
-                    jobs=jobs, scheduler=scheduler, progress=progress, cold=cold, pool=pool)
+                    jobs=jobs, scheduler=scheduler, progress=progress, cold=cold, pool=pool, metrics=metrics)
     df = pd.read_parquet(run.directory / "results.parquet")
     names = list(run.plan.names)
     order = {run.plan.key(c): i for i, c in enumerate(run.plan.cases)}
@@ -243,17 +250,25 @@ def run_sweep(concept: Union[str, Path, Concept], model: str = "static", *,
               sample: Optional[int] = None, ranges: Optional[Mapping[str, Tuple[float, float]]] = None,
               seed: Optional[int] = None, sets: Optional[Mapping[str, float]] = None,
               out: Union[str, Path], jobs: int = 1, scheduler: Optional[str] = None,
-              progress: bool = True, cold: bool = False, pool: str = POOLS[0]) -> SweepRun:
+              progress: bool = True, cold: bool = False, pool: str = POOLS[0],
+              metrics: Sequence[str] = ()) -> SweepRun:
     """Run (or continue) a sweep into `out`, holding no more rows in memory than one Parquet
     row group, whatever the plan's size.
 
     A grid walks its lines warm (each case continued from its neighbour along the last
     axis; sweep_cases.py) unless `cold`; a sample, or the dynamic model, solves every case
-    cold. `jobs` > 1: that many worker processes (`pool` "processes") or threads."""
+    cold. `jobs` > 1: that many worker processes (`pool` "processes") or threads. `metrics`:
+    optional metric sets added to every row (engine.columns.OPTIONAL_METRICS, e.g. "escape":
+    the escape force's minimum over 36 directions and its direction, static model)."""
     from tqdm.auto import tqdm
 
     if model not in ("static", "dynamic"):
         raise ValueError(f"model: unknown model '{model}' (static, dynamic)")
+    optional = list(dict.fromkeys(metrics))
+    optional_metric_columns(optional)  # an unknown set is an error before anything runs
+    if optional and model != "static":
+        raise ValueError(f"--metrics {','.join(optional)}: needs --model static (the escape force continues a "
+                         "static equilibrium)")
     if (grid is None) == (sample is None):
         raise ValueError("give either a grid or a sample (with ranges and a seed), not both or neither")
     jobs = limits.whole_number(jobs, "jobs (--jobs)", 1, limits.MAX_JOBS)
@@ -273,7 +288,7 @@ def run_sweep(concept: Union[str, Path, Concept], model: str = "static", *,
     base = base.with_overrides(sets)  # checks the fixed values once, before any solving
     check_parameter_names(base)
     out = Path(out)
-    metrics = metric_columns(base)
+    metrics = metric_columns(base, metrics)
     columns = list(plan.names) + STATE_COLUMNS + metrics
     names = plan.names
     warm = not cold and plan.kind == "grid" and model == "static"
@@ -285,7 +300,7 @@ def run_sweep(concept: Union[str, Path, Concept], model: str = "static", *,
     with RunStore(out, columns, key=key, keep_rows=False) as store:
         for note in store.repairs:
             print(f"orthograsp: {store.path}: {note}", file=sys.stderr)
-        check_manifest(out / "sweep.json", _manifest(base, model, plan, sets), len(store.done))
+        check_manifest(out / "sweep.json", _manifest(base, model, plan, sets, optional), len(store.done))
         planned = {plan.key(c) for c in plan.cases}
         stray = [k for k in store.done if k not in planned]
         if stray:

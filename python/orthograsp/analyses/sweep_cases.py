@@ -24,6 +24,7 @@ from typing import Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, 
 
 from ..concepts import Concept, ConceptError
 from ..engine import CaseResult, CaseStatus, DesignPoint
+from ..engine.escape import optional_metric_cells
 from ..io.csv_cells import csv_cell
 from .bounded_pool import BATCH_PER_WORKER, bounded_map
 from .worker_pools import POOLS
@@ -87,6 +88,10 @@ def case_row(point: DesignPoint, values: Mapping[str, float], columns: Sequence[
         why = " ".join(str(exc).split()) or type(exc).__name__
         return row | {"status": CaseStatus.FAILED, "success": "false", "reason": f"the solve raised: {why}"}, None
     full = res.row()
+    try:
+        full |= optional_metric_cells(res, columns)
+    except (ValueError, RuntimeError, ArithmeticError) as exc:  # the row keeps its solve, without them
+        full["flags"] = "; ".join(f for f in (full.get("flags"), f"optional metrics: {exc}") if f)
     row |= {"status": res.status, "success": csv_cell(bool(res.success)), "reason": " ".join(str(res.reason).split())}
     row |= {c: csv_cell(full.get(c)) for c in columns}
     return row, res

@@ -50,6 +50,8 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--sensitivities", action="store_true",
                    help="static model: add d(metric)/d(parameter) for every parameter (implicit function theorem "
                         "at the equilibrium; see orthograsp.sensitivities)")
+    v.add_argument("--escape", type=whole(1, "MAX_ESCAPE_DIRECTIONS"), metavar="N",
+                   help="static model: the escape force in N pull directions round the object (docs/holding.md)")
     v.add_argument("--no-reference", action="store_true",
                    help="dynamic model: skip the static solve at the same parameters that decides the "
                         "'not the static grasp' flag")
@@ -107,6 +109,9 @@ def _parser() -> argparse.ArgumentParser:
                         "last --grid axis, the same rows within the warm-solve tolerance)")
     g.add_argument("--scheduler", metavar="ADDRESS",
                    help="run the cases on this Dask distributed scheduler (e.g. tcp://127.0.0.1:8786)")
+    g.add_argument("--metrics", action="append", default=[], metavar="SET",
+                   help="add an optional metric set to every row (repeatable): escape (F_escape_min_N and its "
+                        "direction over 36 pulls, static model; docs/holding.md)")
     g.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_measured(g)
     add_uncertain(g)
@@ -124,6 +129,9 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--jobs", type=whole(1, "MAX_JOBS"), default=1, help="cases solved in parallel threads (default 1)")
     c.add_argument("--scheduler", metavar="ADDRESS", help="run the cases on this Dask distributed scheduler")
     c.add_argument("--no-progress", action="store_true", help="no progress bars")
+    c.add_argument("--rank-by", default="F_pull_N", metavar="METRIC",
+                   help="what ranks concepts that hold equally often: mean F_pull (default) or mean F_escape_min "
+                        "(the escape force's weakest pull direction, static model; docs/holding.md)")
     add_measured(c)
     add_uncertain(c)
     c.add_argument("--seed", type=whole(0, "MAX_SEED"), help="random seed of --uncertain (required with it)")
@@ -136,7 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     add_override_arguments(w)
     w.add_argument("--out", default="concept.png", help="PNG file (default concept.png)")
     from .view_commands import add_commands, add_show_result
-    from . import calibrate_command, concept_commands, design_command
+    from . import calibrate_command, concept_commands, design_command, escape_command
 
     add_show_result(w)
     for parser, handler in ((s, _cmd_study), (v, _cmd_solve), (o, _cmd_optimize), (m, _cmd_map), (g, _cmd_sweep),
@@ -146,6 +154,7 @@ def _parser() -> argparse.ArgumentParser:
     concept_commands.add_commands(sub)
     design_command.add_command(sub)
     calibrate_command.add_commands(sub)
+    escape_command.add_command(sub)
     return p
 
 
@@ -218,8 +227,8 @@ def _cmd_solve(args) -> int:
     from ..concepts import load_concept
     from ..engine import compare_with_static, evaluate, static_reference
 
-    if args.sensitivities and args.model != "static":
-        raise CliError("--sensitivities needs --model static")
+    if (args.sensitivities or args.escape) and args.model != "static":
+        raise CliError(f"{'--sensitivities' if args.sensitivities else '--escape'} needs --model static")
     if args.out:
         check_out(args.out)
     overrides = _multistart_option(args.starts) if args.model == "static" else None
@@ -242,10 +251,16 @@ def _cmd_solve(args) -> int:
         from ..analyses.sensitivities import compute_sensitivities
         sens = compute_sensitivities(concept, res.q, fixed_coordinates=static_options(res.built).fixed_coordinates,
                                      built=res.built)
+    escape = None
+    if args.escape and res.success:
+        from ..engine.escape import direction_grid, escape_polar
+        escape = escape_polar(res, direction_grid(args.escape), static_overrides=overrides)
     if args.json:
         out = res.to_json()
         if sens is not None:
             out["sensitivities"] = sens.to_json()
+        if escape is not None:
+            out["escape"] = escape.to_json()
         from ..io.json_values import json_text
 
         print(json_text(out))
@@ -253,6 +268,9 @@ def _cmd_solve(args) -> int:
         print(_summary(res))
         if sens is not None:
             print(_format_sensitivities(sens))
+        if escape is not None:
+            print(f"escape force: min {escape.F_escape_min_N:.4g} N at {escape.F_escape_min_direction_deg:g} deg "
+                  f"({len(escape.directions)} directions)")
     if not res.success:
         print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1
@@ -411,7 +429,7 @@ def _cmd_sweep(args) -> int:
         ranges = parse_range(args.ranges or []) if args.sample is not None else None
         run = run_sweep(args.concept, args.model, grid=grid, sample=args.sample, ranges=ranges, seed=args.seed,
                         sets=concept_overrides(args), out=args.out, jobs=args.jobs, scheduler=args.scheduler,
-                        progress=not args.no_progress, cold=args.cold, pool=args.pool)
+                        progress=not args.no_progress, cold=args.cold, pool=args.pool, metrics=args.metrics)
     except ValueError as exc:
         if type(exc) is not ValueError:
             raise
@@ -474,7 +492,7 @@ def _cmd_compare(args) -> int:
         grids = parse_compare_grid(args.grid)
         table = compare(args.concepts, grids=grids, models=models, out=args.out, jobs=args.jobs,
                         scheduler=args.scheduler, progress=not args.no_progress, measured=measured,
-                        uncertainty=uncertainty)
+                        uncertainty=uncertainty, rank_by=args.rank_by)
     except ValueError as exc:
         if type(exc) is not ValueError:
             raise

@@ -30,6 +30,7 @@ __all__ = ["MAX_FILE_BYTES", "MAX_NESTING", "MAX_TABLE_ENTRIES", "MAX_LIST_ITEMS
            "MAX_STARTS", "MAX_RETRIES", "MAX_CASES", "MAX_RESULT_BYTES", "MAX_JOBS", "MAX_SEED", "MAX_EVALUATIONS",
            "MAX_SI", "MAX_CONTACT_EXPONENT", "si_magnitude_problem",
            "MAX_ROM_STATES", "MAX_FRAMES", "MAX_FPS", "MAX_FRAME_PIXELS", "MIN_FRAME_SIZE", "MAX_FORCE_SCALE",
+           "MAX_ESCAPE_DIRECTIONS",
            "whole_number", "bounded_number", "read_limited", "parse_toml", "check_structure", "magnitude_problem"]
 
 MAX_FILE_BYTES = 1 << 20          # 1 MiB; the shipped exemplary is ~20 kB
@@ -75,6 +76,7 @@ MAX_FRAMES = 3000                 # animate --frames
 MAX_FPS = 120                     # animate --fps (at least 1)
 MAX_FRAME_PIXELS = 3840 * 2160    # animate --size: width x height (4K UHD)
 MIN_FRAME_SIZE = (200, 150)       # animate --size: the smallest frame that still shows the hand
+MAX_ESCAPE_DIRECTIONS = 3600      # escape --directions: pull directions round the object
 MAX_FORCE_SCALE = 1000.0          # animate --force-scale, mm per N (> 0)
 
 Raise = Callable[[str, str], Exception]  # (field path, reason) -> the error to raise

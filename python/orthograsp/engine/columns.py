@@ -8,7 +8,12 @@ from typing import Any, Dict, List, Mapping, Optional
 from .interfaces import interface_column_names, interface_columns
 from .metrics import GraspMetrics
 
-__all__ = ["metric_columns", "metric_cells", "DEPRECATED_COLUMNS", "current_column", "torque_ratio_label", "stroke_label"]
+__all__ = ["metric_columns", "metric_cells", "DEPRECATED_COLUMNS", "current_column", "torque_ratio_label", "stroke_label",
+           "OPTIONAL_METRICS", "optional_metric_columns"]
+
+# Metric sets a run adds only when asked (`--metrics NAME`): name -> its columns. They cost
+# more than the solve itself, so no row carries them by default.
+OPTIONAL_METRICS = {"escape": ("F_escape_min_N", "F_escape_min_direction_deg")}  # values: engine/escape.py
 
 # Old metric names still accepted where a metric is named (optimize's objective and
 # constraints, GraspMetrics' attribute) for one release, with a warning; never written.
@@ -64,3 +69,14 @@ def metric_columns(rc) -> List[str]:
 def metric_cells(rc, metrics: Optional[GraspMetrics], interfaces: Optional[Mapping[str, Any]]) -> Dict[str, Any]:
     """{column: value} over :func:`metric_columns` for one case (None without metrics)."""
     return {**_cells(rc, metrics), **interface_columns(interfaces, rc)}
+
+
+def optional_metric_columns(names) -> List[str]:
+    """The columns of the optional metric sets `names` (ValueError naming an unknown one)."""
+    out: List[str] = []
+    for name in names:
+        if name not in OPTIONAL_METRICS:
+            raise ValueError(f"--metrics: unknown metric set '{name}' ({', '.join(OPTIONAL_METRICS)})")
+        out += [c for c in OPTIONAL_METRICS[name] if c not in out]
+    return out
+
