@@ -3,8 +3,8 @@
     python benchmarks/escape.py [--directions N] [--repeat R] [--cases]
 
 One run prints, for the exemplary concept at its defaults (the L_T = 50 mm, D_obj = 67.5 mm
-case): the static solve's time, the polar's wall time over N directions (min and median of
-R repeats, one thread), the cost per direction, the corrections and Newton iterations per
+case): the static solve's time, the polar's wall and CPU time over N directions (min and
+median of R repeats, one thread), the cost per direction, the corrections and Newton iterations per
 direction, and the ratio of the polar to the static solve. `--cases` adds the paper's nine
 cases (L_T x D_obj) with their weakest direction (the table of docs/holding.md).
 Times are those of whatever else runs on the machine.
@@ -19,12 +19,15 @@ from orthograsp.engine.escape import direction_grid, escape_polar
 
 
 def polar_times(case, directions, repeat):
-    times, polar = [], None
+    """Wall and CPU (process) times of `repeat` polars: on a machine other work shares, the
+    CPU time is the one-core cost."""
+    times, cpu, polar = [], [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         polar = escape_polar(case, directions)
         times.append(time.perf_counter() - t0)
-    return times, polar
+        cpu.append(time.process_time() - c0)
+    return times, cpu, polar
 
 
 def main() -> None:
@@ -38,14 +41,16 @@ def main() -> None:
     case = evaluate(concept, "static")
     solve = time.perf_counter() - t0
     dirs = direction_grid(a.directions)
-    times, polar = polar_times(case, dirs, a.repeat)
+    times, cpu, polar = polar_times(case, dirs, a.repeat)
     best, med = min(times), statistics.median(times)
     n = len(dirs)
     corr = sum(d.corrections for d in polar.directions) / n
     newton = sum(d.newton_iterations for d in polar.directions) / n
     print(f"exemplary defaults: F_hold {case.metrics.F_hold_N:.4g} N, static solve {solve:.3f} s")
-    print(f"polar of {n} directions: min {best:.4f} s, median {med:.4f} s over {a.repeat} runs (one thread)")
-    print(f"per direction: {1e3 * best / n:.2f} ms (min), {corr:.1f} corrections, {newton:.1f} Newton iterations")
+    print(f"polar of {n} directions: wall min {best:.4f} s, median {med:.4f} s; CPU min {min(cpu):.4f} s, median "
+          f"{statistics.median(cpu):.4f} s over {a.repeat} runs (one thread)")
+    print(f"per direction: {1e3 * best / n:.2f} ms wall, {1e3 * min(cpu) / n:.2f} ms CPU (min), {corr:.1f} corrections, "
+          f"{newton:.1f} Newton iterations")
     print(f"polar / static solve: {best / solve:.2f}")
     ends = {}
     for d in polar.directions:
