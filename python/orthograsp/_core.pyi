@@ -333,3 +333,52 @@ class StaticSolver:
 
 def grid_starts(x_min: float, x_max: float, y_min: float, y_max: float, spacing: float) -> Array: ...
 # <<< static section
+
+# >>> escape section (escape.hpp)
+class EscapeEnd(enum.StrEnum):
+    """What ended the continuation of a grasp in the escape load; str() is the kernel's name."""
+    FOLD = "fold"                    # no stable equilibrium near the path beyond escape_force
+    CONTACTS_LOST = "contacts_lost"  # a required group has no contact above the rule's threshold
+    FORCE_CAP = "force_cap"          # still held at force_cap: the escape force is at least that
+    NOT_HELD = "not_held"            # the start does not hold the object
+    STEP_LIMIT = "step_limit"        # max_steps corrections used before the end was located
+
+class EscapeOptions:
+    relative_tolerance: float  # bracket of the end, relative to the load (1e-3)
+    initial_step: float        # N; <= 0: 0.05 F_hold of the start
+    force_cap: float           # N; <= 0: 20 F_hold of the start
+    max_steps: int             # corrections per direction (400)
+    max_newton_iterations: int  # per correction (12)
+    def __init__(self) -> None: ...
+
+class EscapePathPoint:
+    force: float           # N
+    min_eigenvalue: float  # reduced Hessian, scaled units
+    hold_force: float      # N
+
+class EscapeResult:
+    direction: float     # rad, counter-clockwise from world +x
+    escape_force: float  # N, the last load that holds
+    upper_force: float   # N, the first that does not
+    end: EscapeEnd
+    reason: str
+    q: Array             # the state at escape_force
+    path: List[EscapePathPoint]
+    corrections: int
+    newton_iterations: int
+    rejected: int
+
+class LoadEquilibrium:
+    converged: bool
+    stable: bool
+    q: Array
+    tangent: Array  # dq/dF, m/N and rad/N
+    min_eigenvalue: float
+    iterations: int
+    grasp: GraspEvaluation
+
+def escape_polar(model: Model, options: StaticOptions, q: Array, directions: Sequence[float],
+                 escape: EscapeOptions = ...) -> List[EscapeResult]: ...  # directions in rad, each from q
+def load_equilibrium(model: Model, options: StaticOptions, q: Array, direction: float,
+                     force: float) -> LoadEquilibrium: ...  # followed from q's load-free equilibrium
+# <<< escape section

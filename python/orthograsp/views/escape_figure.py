@@ -11,7 +11,7 @@ import numpy as np
 
 import matplotlib.pyplot as plt
 
-from .. import _core
+from ..engine.escape import EscapeEnd
 from .sheets import draw_state
 
 __all__ = ["save_escape_polar", "draw_escape_polar"]
@@ -36,7 +36,7 @@ def draw_escape_polar(ax, case, polar) -> None:
     y0, y1 = ax.get_ylim()
     inner = 0.5 * max(x1 - x0, y1 - y0) * 0.55  # the curve starts outside most of the hand
     forces = np.array([d.F_escape_N for d in polar.directions])
-    capped = np.array([d.end == _core.EscapeEnd.FORCE_CAP for d in polar.directions])
+    capped = np.array([d.end == EscapeEnd.FORCE_CAP for d in polar.directions])
     # A logarithmic scale from half the weakest force to the largest: escape forces span
     # decades round a grasp (weak sideways, strong into the palm).
     positive = forces[forces > 0]
