@@ -31,13 +31,13 @@ UNITS_END = 'contact_stiffness = "N/m^n"\n'
 
 
 def stiff_pip_text() -> str:
-    """The shipped exemplary concept with the stiff PIP spring (and the moment unit it needs)."""
+    """The shipped exemplary concept with the stiff PIP spring (and the torque unit it needs)."""
     text = resources.files("orthograsp.concepts").joinpath("exemplary.toml").read_text()
     if LINEAR_PIP not in text or UNITS_END not in text:
         raise SystemExit("exemplary.toml's PIP spring or [units] changed: update this script")
     text = text.replace(LINEAR_PIP, f'[springs.pip]\njoint = "pip"\ntorque = "{STIFF_PIP}"\n', 1)
     text = text.replace('name = "exemplary"', 'name = "exemplary_stiff_pip"', 1)
-    return text.replace(UNITS_END, UNITS_END + 'moment = "N*m"\n', 1)
+    return text.replace(UNITS_END, UNITS_END + 'torque = "N*m"\n', 1)
 
 
 def row(result) -> str:

@@ -32,7 +32,7 @@ def concept_with(tmp_path, extra: str, units: str = ""):
     ('[loads.pull]\npoint = "object/centre"\nforce = [1, 0]\naxes = "body"', "", "loads.pull.axes",
      "world axes only"),
     ('[loads.pull]\npoint = "object/centre"\nforce = [1, 0]\naxes = "sideways"', "", "loads.pull.axes", ""),
-    ('[loads.pull]\npoint = "object/centre"\nforce = [1, 0]\nmoment = 1', "", "units.moment", "missing field"),
+    ('[loads.pull]\npoint = "object/centre"\nforce = [1, 0]\nmoment = 1', "", "units.torque", "missing field"),
     ('[loads.pull]\npoint = "object/centre"', "", "loads.pull.force", "missing field"),
     ('[gravity]\nvector = [0, -9.81]', "", "units.acceleration", "missing field"),
     ('[gravity]\nvector = [0, "nan"]', 'acceleration = "m/s^2"\n', "gravity.vector[1]", ""),
@@ -48,7 +48,7 @@ def test_loads_and_gravity_are_read_in_si(tmp_path):
     c = load_concept(concept_with(tmp_path, '[loads.pull]\npoint = "object/centre"\nforce = [0.5, "-2 * 1.5"]\n'
                                             'moment = 20\ndynamic_profile = "linear"\nramp_start = 0\nramp_end = 0.2\n'
                                             '[gravity]\nvector = [0, -1]',
-                                  'acceleration = "g"\nmoment = "N*mm"\n'))
+                                  'acceleration = "g"\ntorque = "N*mm"\n'))
     rc = c.resolve("dynamic")
     ld = rc.loads["pull"]
     assert ld.force == (0.5, -3.0) and ld.moment == pytest.approx(0.02) and ld.axes == "world"
@@ -70,3 +70,10 @@ def test_a_load_on_the_object_is_carried_by_the_grasp(tmp_path):
         contacts += c.normal_force * np.asarray(c.normal) + c.tangential_force * np.asarray(c.tangent)
     assert np.linalg.norm(contacts + pull) <= 1e-6 * np.linalg.norm(pull)
     assert np.linalg.norm(case.grasp["net_force_N"]) <= 1e-6 * np.linalg.norm(pull)
+
+
+def test_the_old_moment_unit_kind_is_refused_with_its_new_name(tmp_path):
+    with pytest.raises(ConceptError) as err:
+        load_concept(concept_with(tmp_path, '[loads.pull]\npoint = "object/centre"\nforce = [1, 0]\nmoment = 1',
+                                  'moment = "N*m"\n')).resolve("static")
+    assert err.value.path == "units.moment" and "renamed to units.torque" in err.value.reason

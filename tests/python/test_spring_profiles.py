@@ -21,13 +21,13 @@ def exemplary_text():
     return resources.files("orthograsp.concepts").joinpath("exemplary.toml").read_text()
 
 
-def with_pip(tmp_path, spring_body, moment_unit=True, name="pip_profile.toml"):
+def with_pip(tmp_path, spring_body, torque_unit=True, name="pip_profile.toml"):
     """The exemplary concept with its PIP spring's characteristic replaced by `spring_body`."""
     text = exemplary_text()
     assert PIP_LINEAR in text and UNITS_END in text
     text = text.replace(PIP_LINEAR, f'[springs.pip]\njoint = "pip"\n{spring_body}\n', 1)
-    if moment_unit:
-        text = text.replace(UNITS_END, UNITS_END + 'moment = "N*m"\n', 1)
+    if torque_unit:
+        text = text.replace(UNITS_END, UNITS_END + 'torque = "N*m"\n', 1)
     p = tmp_path / name
     p.write_text(text)
     return p
@@ -117,13 +117,13 @@ def test_a_bad_characteristic_is_an_error_naming_the_field(tmp_path, body, field
     assert f": {field}: " in msg and needle in msg, msg
 
 
-def test_a_torque_profile_needs_the_moment_unit(tmp_path):
-    with pytest.raises(ConceptError, match=r"units\.moment: missing field: springs\.pip\.profile\.torque"):
-        load_concept(with_pip(tmp_path, 'profile = { angle = [0, 10], torque = [0, 1] }', moment_unit=False))
+def test_a_torque_profile_needs_the_torque_unit(tmp_path):
+    with pytest.raises(ConceptError, match=r"units\.torque: missing field: springs\.pip\.profile\.torque"):
+        load_concept(with_pip(tmp_path, 'profile = { angle = [0, 10], torque = [0, 1] }', torque_unit=False))
 
 
 def test_an_unlimited_joint_needs_a_range_for_an_expression(tmp_path):
-    text = exemplary_text().replace(UNITS_END, UNITS_END + 'moment = "N*m"\n', 1)
+    text = exemplary_text().replace(UNITS_END, UNITS_END + 'torque = "N*m"\n', 1)
     text += '\n[springs.Q]\njoint = "Q"\ntorque = "0.001 * radians(q)"\n'
     p = tmp_path / "q_spring.toml"
     p.write_text(text)

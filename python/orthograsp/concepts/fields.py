@@ -32,7 +32,7 @@ ACTUATOR_KINDS = ("pressure", "force", "torque", "motion")
 
 # A spring's profile by joint type: its (coordinate key, unit kind), (force key, unit kind);
 # and the field of a spring's expression (concepts/spring_profiles.py).
-PROFILE_KEYS = {"revolute": (("angle", "angle"), ("torque", "moment")),
+PROFILE_KEYS = {"revolute": (("angle", "angle"), ("torque", "torque")),
                 "prismatic": (("position", "length"), ("force", "force"))}
 EXPRESSION_FIELD = {"revolute": "torque", "prismatic": "force"}
 SHAPE_TYPES = ("circle", "segment", "ellipse")
@@ -128,9 +128,9 @@ SECTIONS: Tuple[Section, ...] = (
                         Field("description", STRING))),
     Section("units", tuple(Field(kind, STRING, required=kind not in OPTIONAL_UNITS, choices=tuple(units),
                                  doc="only with [gravity]" if kind == "acceleration" else
-                                 "only with a load's moment" if kind == "moment" else
                                  "only with a beam's density" if kind == "density" else
-                                 "only with a torque actuator" if kind == "torque" else "")
+                                 "only with a torque: a load's moment, a spring's torque, a torque actuator"
+                                 if kind == "torque" else "")
                            for kind, units in UNITS.items())),
     Section("parameters", (), closed=False, doc="name = number"),
     Section("derived", (), closed=False, doc="name = number or expression"),
@@ -165,10 +165,10 @@ SECTIONS: Tuple[Section, ...] = (
               doc="a linear spring; or give profile, or torque / force"),
         Field("rest", NUMBER, JOINT_UNITS["coordinate"], default=0.0, doc="a linear spring's"),
         Field("damping", NUMBER, JOINT_UNITS["damping"], minimum=0, default=0.0),
-        Field("profile", TABLE, doc="revolute: { angle = [...], torque = [...] } (angle, moment units); "
+        Field("profile", TABLE, doc="revolute: { angle = [...], torque = [...] } (angle, torque units); "
                                     "prismatic: { position = [...], force = [...] } (length, force units): the "
                                     "resisting torque or force at increasing coordinates, interpolated by PCHIP"),
-        Field("torque", STRING, doc="revolute: the resisting torque (moment unit), an expression of q (the joint's "
+        Field("torque", STRING, doc="revolute: the resisting torque (torque unit), an expression of q (the joint's "
                                     "coordinate, angle unit) and the parameters"),
         Field("force", STRING, doc="prismatic: the resisting force (force unit), an expression of q (length unit)"),
         Field("range", NUMBERS, JOINT_UNITS["coordinate"], doc="[lo, hi] an expression is tabulated over "
@@ -200,7 +200,7 @@ SECTIONS: Tuple[Section, ...] = (
     Section("loads.<name>", (
         Field("point", POINT, required=True, doc="body/point the force acts at"),
         Field("force", VEC2, "force", required=True, doc="[Fx, Fy] in `axes`"),
-        Field("moment", NUMBER, "moment", default=0.0, doc="on the point's body, counter-clockwise"),
+        Field("moment", NUMBER, "torque", default=0.0, doc="on the point's body, counter-clockwise"),
         Field("axes", STRING, choices=LOAD_AXES, default="world", doc="body: turns with the body (dynamic only)"))
         + _RAMP, doc="an external load; the dynamic profile ramps it from 0 to its value"),
     Section("gravity", (Field("vector", VEC2, "acceleration", required=True, doc="[gx, gy], world axes"),),
@@ -343,6 +343,8 @@ REMOVED: Dict[str, str] = {
     "static.validity": "replaced by the [grasp] section (groups, min_contact_force, max_net_force_ratio); "
                        "see docs/concept_schema.md",
     "contacts.<name>.group": "contact groups moved to [grasp].groups (see docs/concept_schema.md)",
+    "units.moment": "renamed to units.torque, the one unit of every torque (a load's moment, a spring's torque, "
+                    "a torque actuator)",
 }
 
 

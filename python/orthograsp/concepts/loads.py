@@ -4,12 +4,12 @@ kernel's load element and the model's gravity.
 ```toml
 [units]
 acceleration = "m/s^2"             # only with [gravity]
-moment = "N*mm"                    # only with a load's moment
+torque = "N*mm"                    # only with a torque (here: a load's moment)
 
 [loads.cup]
 point = "object/centre"            # body/point the force acts at
 force = [0.0, "-cup_weight_N"]     # [Fx, Fy], force unit, in `axes`
-moment = 0.0                       # on the point's body, counter-clockwise (moment unit)
+moment = 0.0                       # on the point's body, counter-clockwise (torque unit)
 axes = "world"                     # world | body (body: turns with the body; dynamic model only)
 dynamic_profile = "constant"       # dynamic model: constant, or from 0 at ramp_start to the
 ramp_start = 0.0                   #   value at ramp_end (linear | smooth)
@@ -67,7 +67,7 @@ def read_loads(r: Any, table: Any, check_point: Callable[[str, str], None], kind
         v = read_fields(r, lt, path, _LOAD, skip=("moment",))
         v["moment"] = 0.0  # its unit is declared only by files that give one
         if "moment" in lt:
-            _require_unit(r, "moment", f"{path}.moment")
+            _require_unit(r, "torque", f"{path}.moment")
             v["moment"] = read_field(r, lt, path, _LOAD.field("moment"))
         check_point(v["point"], f"{path}.point")
         profile, t0, t1 = v["dynamic_profile"], v["ramp_start"], v["ramp_end"]

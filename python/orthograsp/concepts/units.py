@@ -32,7 +32,29 @@ UNITS: Dict[str, Dict[str, float]] = {
     "energy": {"J": 1.0, "mJ": 1e-3, "N*mm": 1e-3},
     "contact_stiffness": {"N/m^n": 1.0, "N/mm^n": 1000.0},  # per-length base: the factor is base**n
     "acceleration": {"m/s^2": 1.0, "mm/s^2": 1e-3, "g": 9.80665},
-    "moment": {"N*m": 1.0, "N*mm": 1e-3},
+    "density": {"kg/m^3": 1.0, "g/cm^3": 1e3, "g/mm^3": 1e6},
+    "torque": {"N*m": 1.0, "N*mm": 1e-3},
+}
+# Kinds a concept declares only when it uses them ([gravity]; a beam's density; a torque: a
+# load's moment, a spring's torque profile or expression, a torque actuator).
+OPTIONAL_UNITS = ("acceleration", "density", "torque")
+
+UNITS: Dict[str, Dict[str, float]] = {
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3},
+    "angle": {"rad": 1.0, "deg": math.pi / 180.0},
+    "mass": {"kg": 1.0, "g": 1e-3},
+    "inertia": {"kg*m^2": 1.0, "kg*mm^2": 1e-6, "g*mm^2": 1e-9, "g*cm^2": 1e-7},
+    "time": {"s": 1.0, "ms": 1e-3},
+    "force": {"N": 1.0},
+    "pressure": {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6},
+    "torsional_stiffness": {"N*m/rad": 1.0, "N*mm/rad": 1e-3},
+    "torsional_damping": {"N*m*s/rad": 1.0, "N*mm*s/rad": 1e-3},
+    "linear_stiffness": {"N/m": 1.0, "N/mm": 1e3},
+    "linear_damping": {"N*s/m": 1.0, "N*s/mm": 1e3},
+    "velocity": {"m/s": 1.0, "mm/s": 1e-3},
+    "energy": {"J": 1.0, "mJ": 1e-3, "N*mm": 1e-3},
+    "contact_stiffness": {"N/m^n": 1.0, "N/mm^n": 1000.0},  # per-length base: the factor is base**n
+    "acceleration": {"m/s^2": 1.0, "mm/s^2": 1e-3, "g": 9.80665},
     "density": {"kg/m^3": 1.0, "g/cm^3": 1e3, "g/mm^3": 1e6},
     "torque": {"N*m": 1.0, "N*mm": 1e-3},
 }
