@@ -144,7 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     add_override_arguments(w)
     w.add_argument("--out", default="concept.png", help="PNG file (default concept.png)")
     from .view_commands import add_commands, add_show_result
-    from . import calibrate_command, concept_commands, design_command, escape_command
+    from . import calibrate_command, concept_commands, design_command, escape_command, pullout_command
 
     add_show_result(w)
     for parser, handler in ((s, _cmd_study), (v, _cmd_solve), (o, _cmd_optimize), (m, _cmd_map), (g, _cmd_sweep),
@@ -155,6 +155,7 @@ def _parser() -> argparse.ArgumentParser:
     design_command.add_command(sub)
     calibrate_command.add_commands(sub)
     escape_command.add_command(sub)
+    pullout_command.add_command(sub)
     return p
 
 
