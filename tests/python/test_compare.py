@@ -8,7 +8,7 @@ import pytest
 from orthograsp.analyses.compare import parse_compare_grid, rank
 from orthograsp.concepts import shipped_concepts
 
-COMPARED = [c for c in ("exemplary", "lever", "tendon_glove") if c in shipped_concepts()]
+COMPARED = [c for c in ("exemplary", "lever", "tendon_glove", "motor_oval") if c in shipped_concepts()]
 
 
 def run(*args, **kw):

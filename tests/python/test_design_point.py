@@ -7,7 +7,7 @@ from orthograsp import load_concept
 from orthograsp.concepts import ConceptError, build
 from orthograsp.engine import DesignPoint, evaluate
 
-SHIPPED = ("exemplary", "lever", "tendon_glove")
+SHIPPED = ("exemplary", "lever", "tendon_glove", "motor_oval")
 
 
 def _steps(concept, rng, n):

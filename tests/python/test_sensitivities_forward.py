@@ -53,7 +53,8 @@ def _both(concept, monkeypatch):
 
 
 @pytest.mark.parametrize("name, overrides", [("exemplary", {}), ("exemplary", {"D_obj_mm": 66.0}),
-                                             ("lever", {}), ("tendon_glove", {})])
+                                             ("lever", {}), ("tendon_glove", {}),
+                                             ("motor_oval", {})])
 def test_forward_mode_matches_reresolved_differences(name, overrides, monkeypatch):
     concept = load_concept(name, overrides)
     forward, reresolved, own_error = _both(concept, monkeypatch)

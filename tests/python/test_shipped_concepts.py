@@ -7,10 +7,12 @@ from orthograsp.analyses.sweep import evaluate_case, metric_columns
 
 # concept -> (parameter sets that hold, relative static/dynamic F_hold tolerance). Measured:
 # lever ~1e-7; tendon_glove 7e-6 and 3.5e-5 (its DIP rests on the limit: a hard inequality in the
-# static model, a 1000 N*m/rad stop in the dynamic one, ~0.03 deg deep)
+# static model, a 1000 N*m/rad stop in the dynamic one, ~0.03 deg deep); motor_oval 1.4e-7 to 1.8e-7
+# (docs/concepts/motor_oval.md)
 HOLDING = {
     "lever": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}], 1e-4),
     "tendon_glove": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}], 2e-4),
+    "motor_oval": ([{"D_obj_mm": 60.0}, {"D_obj_mm": 67.5}, {"D_obj_mm": 75.0}], 1e-5),
 }
 
 

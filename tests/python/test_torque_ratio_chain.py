@@ -24,6 +24,7 @@ FINGERS = {
     "exemplary": (["PP", "IP", "DP"], ["IP", "DP"]),
     "lever": (["PP", "IP", "DP"], ["IP", "DP"]),
     "tendon_glove": (["PP", "IP", "DP"], ["IP", "DP"]),
+    "motor_oval": (["PP", "IP", "DP"], ["IP", "DP"]),
     str(ROOT / "docs/own_concept/pad_gripper.toml"): (["prox_touch", "dist_touch"], ["dist_touch"]),
     str(ROOT / "tests/python/data/lever_gripper.toml"): (["on_prox", "on_dist"], ["on_dist"]),
     str(ROOT / "tests/python/data/twin_lever.toml"): (["L"], ["R"]),
