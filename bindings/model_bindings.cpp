@@ -412,6 +412,21 @@ void bind_model(py::module_& m) {
           py::arg("name"), py::arg("body"), py::arg("centre"), py::arg("semi_axes"), py::arg("angle") = 0.0,
           "An ellipse: centre (m), semi-axes (a, b) (m), angle of its a axis in the body frame (rad).")
       .def(
+          "add_polygon",
+          [](ModelSpec& s, const std::string& name, const std::string& body,
+             const std::vector<std::vector<double>>& vertices, double corner_radius) {
+            ShapeSpec sh;
+            sh.name = name;
+            sh.body = body;
+            sh.type = ShapeType::Polygon;
+            for (size_t i = 0; i < vertices.size(); ++i)
+              sh.vertices.push_back(vec2(vertices[i], "polygon '" + name + "' vertex " + std::to_string(i)));
+            sh.corner_radius = corner_radius;
+            s.shapes.push_back(sh);
+          },
+          py::arg("name"), py::arg("body"), py::arg("vertices"), py::arg("corner_radius") = 0.0,
+          "A rounded convex polygon: vertices (m, counter-clockwise) grown by a disc of corner_radius (m).")
+      .def(
           "add_segment",
           [](ModelSpec& s, const std::string& name, const std::string& body, const std::vector<double>& a,
              const std::vector<double>& b) {
@@ -611,13 +626,20 @@ void bind_model(py::module_& m) {
              const Eigen::Vector2d com = md.bodies()[s.body].com;
              py::dict d;
              d["name"] = s.name;
-             d["type"] = s.type == ShapeType::Circle ? "circle" : s.type == ShapeType::Ellipse ? "ellipse" : "segment";
+             d["type"] = s.type == ShapeType::Circle    ? "circle"
+                         : s.type == ShapeType::Ellipse ? "ellipse"
+                         : s.type == ShapeType::Polygon ? "polygon"
+                                                        : "segment";
              d["body"] = md.bodies()[s.body].name;
              d["a"] = Eigen::Vector2d(s.a + com);
              d["b"] = Eigen::Vector2d(s.b + com);
              d["radius"] = s.radius;
              d["semi_axes"] = s.semi_axes;
              d["angle"] = s.angle;
+             std::vector<Eigen::Vector2d> vertices;
+             for (const Eigen::Vector2d& v : s.vertices) vertices.push_back(v + com);
+             d["vertices"] = vertices;
+             d["corner_radius"] = s.corner_radius;
              return d;
            },
            py::arg("name"), "Shape geometry in its body's frame.")

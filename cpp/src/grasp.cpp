@@ -34,12 +34,20 @@ void add_external_force(const Model& model, double t, const Eigen::VectorXd& q, 
   if (g.x() != 0.0 || g.y() != 0.0) net += model.bodies()[body].mass * g;
 }
 
-// The largest semi-axis of the object's ellipses: the lever of its moment check (0: the
-// object has only circles, whose normal forces pass through their centres).
+// The lever of the object's moment check: the largest semi-axis of its ellipses, and its
+// polygons' largest reach from their vertices' mean plus the corner radius (0: the object
+// has only circles, whose normal forces pass through their centres).
 double noncircular_extent(const Model& model, int body) {
   double extent = 0.0;
-  for (const Shape& sh : model.shapes())
-    if (sh.body == body && sh.type == ShapeType::Ellipse) extent = std::max(extent, sh.semi_axes.maxCoeff());
+  for (const Shape& sh : model.shapes()) {
+    if (sh.body != body) continue;
+    if (sh.type == ShapeType::Ellipse) extent = std::max(extent, sh.semi_axes.maxCoeff());
+    if (sh.type == ShapeType::Polygon) {
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& v : sh.vertices) c += v / static_cast<double>(sh.vertices.size());
+      for (const Eigen::Vector2d& v : sh.vertices) extent = std::max(extent, (v - c).norm() + sh.corner_radius);
+    }
+  }
   return extent;
 }
 
@@ -177,7 +185,7 @@ GraspEvaluation evaluate_grasp_with_object_force(const Model& model, double t, c
   } else if (turns) {
     e.verdict = GraspVerdict::Unbalanced;
     e.explanation = "net moment on '" + rule.object_body + "' is " + significant(e.net_moment) + " N m, more than " +
-                    significant(rule.net_force_ratio) + " x F_hold x its largest semi-axis = " +
+                    significant(rule.net_force_ratio) + " x F_hold x its extent = " +
                     significant(rule.net_force_ratio * e.hold_force * extent) + " N m";
   } else {
     e.verdict = GraspVerdict::Holds;

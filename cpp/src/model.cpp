@@ -377,6 +377,27 @@ std::vector<Drive> build_drives(const std::vector<DriveSpec>& specs, const std::
   return drives;
 }
 
+// A polygon's vertices: >= 3, finite, and every corner a strict left turn (convex and
+// counter-clockwise; a straight corner is refused too), the first offending one named.
+void require_convex_polygon(const std::string& what, const std::vector<Eigen::Vector2d>& v) {
+  const int m = static_cast<int>(v.size());
+  if (m < 3) fail(what, "a polygon needs at least 3 vertices (got " + std::to_string(m) + ")");
+  for (int i = 0; i < m; ++i) require_finite(what, "vertex " + std::to_string(i), v[i]);
+  double perimeter = 0.0;
+  for (int i = 0; i < m; ++i) perimeter += (v[(i + 1) % m] - v[i]).norm();
+  double turned = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Vector2d a = v[i] - v[(i + m - 1) % m], b = v[(i + 1) % m] - v[i];
+    const double turn = a.x() * b.y() - a.y() * b.x();
+    if (!(turn > 1e-12 * perimeter * perimeter))
+      fail(what, "vertex " + std::to_string(i) + " is not a left turn: the vertices must form a convex polygon, "
+                 "counter-clockwise");
+    turned += std::atan2(turn, a.dot(b));
+  }
+  // Left turns only but wound more than once round (a star): not simple.
+  if (turned > 2.0 * 3.14159265358979323846 + 1e-9) fail(what, "vertex 0: the vertices wind round more than once (not a convex polygon)");
+}
+
 // Shapes, stored relative to their body's centre of mass.
 std::vector<Shape> build_shapes(const std::vector<ShapeSpec>& specs, const std::vector<Body>& bodies) {
   require_unique_names(specs, "shape");
@@ -404,6 +425,12 @@ std::vector<Shape> build_shapes(const std::vector<ShapeSpec>& specs, const std::
       require_above_zero(what, "semi-axis b", s.semi_axes.y());
     }
     if (s.type == ShapeType::Segment && !((s.b - s.a).norm() > 1e-12)) fail(what, "segment has zero length");
+    if (s.type == ShapeType::Polygon) {
+      require_convex_polygon(what, s.vertices);
+      require_nonnegative(what, "corner radius", s.corner_radius);
+      for (const Eigen::Vector2d& v : s.vertices) r.vertices.push_back(v - com);
+      r.corner_radius = s.corner_radius;
+    }
     shapes.push_back(r);
   }
   return shapes;
@@ -437,9 +464,11 @@ std::vector<ContactPair> build_contacts(const std::vector<ContactSpec>& specs, c
     r.circle = shape_of(shapes, what, c.circle);
     r.segment = shape_of(shapes, what, c.segment);
     if (shapes[r.circle].type == ShapeType::Segment)
-      fail(what, "shape '" + c.circle + "' is a segment, not a circle or an ellipse");
-    if (shapes[r.segment].type == ShapeType::Ellipse)
-      fail(what, "shape '" + c.segment + "' is an ellipse, not a segment or a circle (a pad)");
+      fail(what, "shape '" + c.circle + "' is a segment, not a circle, an ellipse or a polygon");
+    if (shapes[r.segment].type == ShapeType::Ellipse || shapes[r.segment].type == ShapeType::Polygon)
+      fail(what, "shape '" + c.segment + "' is " +
+                     (shapes[r.segment].type == ShapeType::Ellipse ? "an ellipse" : "a polygon") +
+                     ", not a segment or a circle (a pad)");
     r.body_circle = shapes[r.circle].body;
     r.body_segment = shapes[r.segment].body;
     if (r.body_circle == r.body_segment)

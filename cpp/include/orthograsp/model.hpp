@@ -76,6 +76,8 @@ struct Shape {
   double radius;
   Eigen::Vector2d semi_axes = Eigen::Vector2d::Zero();  // ellipses
   double angle = 0.0;                                   // ellipses, rad in the body frame
+  std::vector<Eigen::Vector2d> vertices;                // polygons, relative to the centre of mass
+  double corner_radius = 0.0;                           // polygons, m
 };
 
 struct ContactPair {

@@ -124,7 +124,7 @@ struct ForceSpec {
   TimeProfile drive;  // N, PointForce (a, b); N m, JointTorque (joint)
 };
 
-enum class ShapeType { Circle, Segment, Ellipse };
+enum class ShapeType { Circle, Segment, Ellipse, Polygon };
 
 struct ShapeSpec {
   std::string name;
@@ -135,6 +135,8 @@ struct ShapeSpec {
   double radius = 0.0;                          // m, circles
   Eigen::Vector2d semi_axes = Eigen::Vector2d::Zero();  // m, ellipses: (a, b)
   double angle = 0.0;  // rad, ellipses: the a axis in the body's user frame
+  std::vector<Eigen::Vector2d> vertices;  // m, polygons: convex, counter-clockwise, >= 3 (user frame)
+  double corner_radius = 0.0;             // m, polygons: the disc they are grown by (>= 0)
 };
 
 // Normal force F_N = K delta^n (1 + chi(c_r) * delta_dot / v_onset), F_N >= 0.
@@ -162,7 +164,7 @@ struct Friction {
 
 struct ContactSpec {
   std::string name;
-  std::string circle;   // shape name, the convex shape: a Circle or an Ellipse
+  std::string circle;   // shape name, the convex shape: a Circle, an Ellipse or a Polygon
   std::string segment;  // shape name on another body: a Segment, or a Circle (a pad)
   ContactLaw law;
   Friction friction;

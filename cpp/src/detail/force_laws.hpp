@@ -8,11 +8,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "detail/coincidence.hpp"
 #include "detail/contact_geometry.hpp"
 #include "detail/convex_contact_geometry.hpp"
+#include "detail/polygon_geometry.hpp"
 #include "detail/joint_residuals.hpp"
 #include "detail/load_force.hpp"
 #include "detail/spring_curve.hpp"
@@ -210,10 +213,50 @@ S cable_segment_energy(const Force& f, int k, double t, const S* x) {
 // The circle against a segment is the paper's pair, on its own code path; the other pairs
 // are in convex_contact_geometry.hpp. Parameters named for the paper's pair: `circle` is the
 // convex shape, `segment` the segment or pad it meets.
+// A polygon's vertices in the world, and a point inside it (their mean).
+template <class S>
+std::vector<Vec<S>> polygon_world(const Pose<S>& A, const Shape& polygon) {
+  std::vector<Vec<S>> v;
+  v.reserve(polygon.vertices.size());
+  for (const Eigen::Vector2d& u : polygon.vertices) v.push_back(A.point(u));
+  return v;
+}
+template <class S>
+Vec<S> polygon_inside(const std::vector<Vec<S>>& v) {
+  Vec<S> c{S(0.0), S(0.0)};
+  for (const Vec<S>& p : v) c = c + p;
+  return scale(c, 1.0 / static_cast<double>(v.size()));
+}
+inline bool is_polygon_segment(const Shape& circle, const Shape& segment) {
+  return circle.type == ShapeType::Polygon && segment.type == ShapeType::Segment;
+}
+template <class S>
+PolygonSegmentGeometry<S> polygon_segment_geometry(const Shape& polygon, const Shape& segment, const S* x) {
+  const Pose<S> A(x), B(x + 3);
+  const std::vector<Vec<S>> v = polygon_world(A, polygon);
+  return polygon_segment(v, polygon.corner_radius, polygon_inside(v), B.point(segment.a), B.point(segment.b));
+}
+
 template <class S>
 CircleSegmentGeometry<S> contact_geometry(const Shape& circle, const Shape& segment, const S* x) {
   const Pose<S> A(x), B(x + 3);
   const bool pad = segment.type == ShapeType::Circle;
+  if (circle.type == ShapeType::Polygon) {
+    if (pad) return polygon_pad(polygon_world(A, circle), circle.corner_radius, B.point(segment.a), segment.radius);
+    // The pair's summary: its smallest gap, the deepest point, the segment's frame.
+    const PolygonSegmentGeometry<S> p = polygon_segment_geometry(circle, segment, x);
+    CircleSegmentGeometry<S> g;
+    g.gap = p.gap;
+    g.normal = p.normal;
+    g.tangent = p.tangent;
+    g.point = B.point(segment.a);
+    for (const PolygonPoint<S>& k : p.points)
+      if (!(value(k.delta) < -value(p.gap))) g.point = k.point;
+    const Vec<S> vh = B.point(segment.b) - B.point(segment.a);
+    g.along = dot(g.point - B.point(segment.a), vh) / dot(vh, vh);
+    g.which = SegmentCase::Interior;
+    return g;
+  }
   if (circle.type == ShapeType::Circle) {
     if (!pad) return circle_segment(A.point(circle.a), circle.radius, B.point(segment.a), B.point(segment.b));
     return circle_pad(A.point(circle.a), circle.radius, B.point(segment.a), segment.radius);
@@ -224,8 +267,21 @@ CircleSegmentGeometry<S> contact_geometry(const Shape& circle, const Shape& segm
   return ellipse_segment(A.point(circle.a), psi, sa, sb, B.point(segment.a), B.point(segment.b));
 }
 
-// How big a convex shape is: a circle's radius, an ellipse's smaller semi-axis.
+// How big a convex shape is: a circle's radius, an ellipse's smaller semi-axis, a polygon's
+// corner radius plus the distance from its vertices' mean to its nearest edge's line.
 inline double convex_shape_size(const Shape& circle) {
+  if (circle.type == ShapeType::Polygon) {
+    const auto& v = circle.vertices;
+    const int m = static_cast<int>(v.size());
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : v) c += p / m;
+    double inner = 1e300;
+    for (int i = 0; i < m; ++i) {
+      const Eigen::Vector2d e = v[(i + 1) % m] - v[i], d = c - v[i];
+      inner = std::min(inner, (e.x() * d.y() - e.y() * d.x()) / e.norm());
+    }
+    return circle.corner_radius + inner;
+  }
   return circle.type == ShapeType::Ellipse ? std::min(circle.semi_axes.x(), circle.semi_axes.y()) : circle.radius;
 }
 // The smaller body's size of a contact: the convex shape's, or the counterpart's length
@@ -237,9 +293,15 @@ inline double contact_size(const Shape& circle, const Shape& segment) {
 
 template <class S>
 S contact_energy(const ContactPair& c, const Shape& circle, const Shape& segment, const S* x) {
+  const double n = c.law.exponent;
+  if (is_polygon_segment(circle, segment)) {  // one point contact per pressed point
+    S energy(0.0);
+    for (const PolygonPoint<S>& k : polygon_segment_geometry(circle, segment, x).points)
+      energy = energy + k.weight * (c.law.stiffness * pow(k.delta, n + 1.0) / (n + 1.0));
+    return energy;
+  }
   const auto g = contact_geometry(circle, segment, x);
   if (!(g.gap < 0.0)) return S(0.0);
-  const double n = c.law.exponent;
   return c.law.stiffness * pow(-g.gap, n + 1.0) / (n + 1.0);
 }
 
@@ -257,11 +319,12 @@ struct ContactForce {
   S normal_elastic, normal, tangential;
 };
 
+// The law at one point contact of the given geometry.
 template <class S>
-ContactForce<S> contact_force(const ContactPair& c, const Shape& circle, const Shape& segment, double onset,
-                              const S* x, const S* xd) {
+ContactForce<S> point_contact_force(const ContactPair& c, double onset, const CircleSegmentGeometry<S>& geometry,
+                                    const S* x, const S* xd) {
   ContactForce<S> r;
-  r.geometry = contact_geometry(circle, segment, x);
+  r.geometry = geometry;
   const auto& g = r.geometry;
   const Pose<S> A(x), B(x + 3);
   const Vec<S> vrel = material_velocity(A, xd, g.point) - material_velocity(B, xd + 3, g.point);
@@ -290,10 +353,87 @@ ContactForce<S> contact_force(const ContactPair& c, const Shape& circle, const S
   return r;
 }
 
+// The point contacts of a polygon against a segment, each with its law (the indentation
+// its point's delta) times its weight, in the segment's frame.
+template <class S>
+std::vector<ContactForce<S>> polygon_point_forces(const ContactPair& c, const PolygonSegmentGeometry<S>& p,
+                                                  double onset, const S* x, const S* xd) {
+  std::vector<ContactForce<S>> out;
+  for (const PolygonPoint<S>& k : p.points) {
+    CircleSegmentGeometry<S> g;
+    g.gap = -k.delta;
+    g.point = k.point;
+    g.normal = p.normal;
+    g.tangent = p.tangent;
+    g.along = S(0.0);
+    g.which = SegmentCase::Interior;
+    ContactForce<S> f = point_contact_force(c, onset, g, x, xd);
+    f.normal_elastic = k.weight * f.normal_elastic;
+    f.normal = k.weight * f.normal;
+    f.tangential = k.weight * f.tangential;
+    out.push_back(f);
+  }
+  return out;
+}
+
+// The pair's resultant on the polygon: its elastic part minus the energy's gradient in the
+// polygon body's translation (a clip point slides along its edge, so its force is not along
+// n alone), its dissipative part the points' sum; it acts at the points' force-weighted
+// centre; the indentation is the deepest. Rates are those at that centre.
+inline ContactForce<double> polygon_segment_force(const ContactPair& c, const Shape& polygon, const Shape& segment,
+                                                  double onset, const double* x, const double* xd) {
+  const PolygonSegmentGeometry<double> p = polygon_segment_geometry(polygon, segment, x);
+  const std::vector<ContactForce<double>> points = polygon_point_forces(c, p, onset, x, xd);
+  CircleSegmentGeometry<double> g = contact_geometry(polygon, segment, x);
+  double normal = 0.0, elastic = 0.0, friction = 0.0;
+  Vec<double> moment{0.0, 0.0};
+  for (const ContactForce<double>& f : points) {
+    normal += f.normal;
+    elastic += f.normal_elastic;
+    friction += f.tangential;
+    moment = moment + scale(f.geometry.point, f.normal);
+  }
+  if (normal > 0.0) g.point = scale(moment, 1.0 / normal);
+  using D = Dual<double, 2>;
+  D xs[6];
+  for (int i = 0; i < 6; ++i) xs[i] = D(x[i]);
+  xs[0].d[0] = 1.0;
+  xs[1].d[1] = 1.0;
+  const D V = contact_energy(c, polygon, segment, xs);
+  const Vec<double> resultant{-V.d[0], -V.d[1]};
+  ContactForce<double> r = point_contact_force(c, onset, g, x, xd);  // the rates at the centre
+  r.indentation = g.gap < 0.0 ? -g.gap : 0.0;
+  r.normal = dot(resultant, p.normal) + (normal - elastic);
+  r.normal_elastic = dot(resultant, p.normal);
+  r.tangential = dot(resultant, p.tangent) + friction;
+  return r;
+}
+
+template <class S>
+ContactForce<S> contact_force(const ContactPair& c, const Shape& circle, const Shape& segment, double onset,
+                              const S* x, const S* xd) {
+  if (is_polygon_segment(circle, segment)) {
+    // The resultant of several points: values only (reports, events); derivatives go
+    // through contact_energy and contact_dissipative, point by point.
+    if constexpr (std::is_same_v<S, double>) return polygon_segment_force(c, circle, segment, onset, x, xd);
+    else throw std::logic_error("contact_force: a polygon-segment pair's resultant is evaluated in values only");
+  }
+  return point_contact_force(c, onset, contact_geometry(circle, segment, x), x, xd);
+}
+
 // Generalized dissipative force of a contact: everything but the elastic normal part.
 template <class S>
 void contact_dissipative(const ContactPair& c, const Shape& circle, const Shape& segment, double onset, const S* x,
                          const S* xd, S* Q) {
+  if (is_polygon_segment(circle, segment)) {
+    const Pose<S> A(x), B(x + 3);
+    for (const ContactForce<S>& r : polygon_point_forces(c, polygon_segment_geometry(circle, segment, x), onset, x, xd)) {
+      const Vec<S> F = scale(r.geometry.normal, r.normal - r.normal_elastic) + scale(r.geometry.tangent, r.tangential);
+      add_point_force(A, r.geometry.point, F, Q);
+      add_point_force(B, r.geometry.point, scale(F, -1.0), Q + 3);
+    }
+    return;
+  }
   const ContactForce<S> r = contact_force(c, circle, segment, onset, x, xd);
   if (!(r.geometry.gap < 0.0)) return;
   const Pose<S> A(x), B(x + 3);
