@@ -1,13 +1,15 @@
 """Static solve time of the exemplary with its disc, with the disc drawn as an ellipse of
-equal axes, and holding an oval handle (prints only; asserts nothing).
+equal axes, holding an oval handle and holding a rounded box (prints only; asserts nothing).
 
     python benchmarks/convex_objects.py [--repeat N]
 
-The three concepts (examples/oval_handle.py writes the variants from the shipped exemplary):
+The four concepts (examples/oval_handle.py writes the variants from the shipped exemplary):
   circle        the shipped exemplary: the object a 67.5 mm disc, its angle fixed;
   ellipse a=b   the same disc as an ellipse with equal semi-axes: the same problem through
                 the ellipse's contact geometry (support point, nearest point solve);
-  oval handle   an 80 x 54 mm ellipse, its spin free, the multistart at four start angles.
+  oval handle   an 80 x 54 mm ellipse, its spin free, the multistart at four start angles;
+  rounded box   a 48 x 32 mm rectangle with 6 mm rounded corners (examples/rounded_box.py),
+                its spin free, the multistart at four start angles.
 Each is loaded and built once, then solved (engine.evaluate, the static model, its default
 fast multistart) N times, interleaved so that the machine's load hits each alike. Prints
 each one's median and min wall time, the kernel's backend calls, F_hold, and the ratio of
@@ -22,6 +24,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 from oval_handle import CIRCLE, OVAL, ellipse, write_variant  # noqa: E402
+from rounded_box import BOX  # noqa: E402
 
 from orthograsp.concepts import load_concept  # noqa: E402
 from orthograsp.engine import evaluate  # noqa: E402
@@ -36,6 +39,7 @@ def main():
             "circle": dict(shape=CIRCLE, free_spin=False),
             "ellipse a=b": dict(shape=ellipse('"r_obj_mm"', '"r_obj_mm"', 35), free_spin=False),
             "oval handle": OVAL,
+            "rounded box": BOX,
         }
         concepts = {name: load_concept(write_variant(Path(tmp), name.replace(" ", "_").replace("=", ""), **v))
                     for name, v in variants.items()}

@@ -430,6 +430,9 @@ std::vector<Shape> build_shapes(const std::vector<ShapeSpec>& specs, const std::
       require_nonnegative(what, "corner radius", s.corner_radius);
       for (const Eigen::Vector2d& v : s.vertices) r.vertices.push_back(v - com);
       r.corner_radius = s.corner_radius;
+      // its centre, where a circle's would be (the tunnelling check's crossing test): the vertices' mean
+      r.a = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& v : r.vertices) r.a += v / static_cast<double>(r.vertices.size());
     }
     shapes.push_back(r);
   }

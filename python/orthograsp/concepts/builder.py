@@ -75,6 +75,8 @@ def build_spec(rc: Resolved) -> "_core.ModelSpec":
             s.add_circle(sh.name, sh.body, list(sh.a), sh.radius)
         elif sh.type == "ellipse":
             s.add_ellipse(sh.name, sh.body, list(sh.a), list(sh.semi_axes), sh.angle)
+        elif sh.type == "polygon":
+            s.add_polygon(sh.name, sh.body, [list(v) for v in sh.vertices], sh.radius)
         else:
             s.add_segment(sh.name, sh.body, list(sh.a), list(sh.b))
     for c in rc.contacts.values():

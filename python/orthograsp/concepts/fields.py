@@ -35,8 +35,11 @@ ACTUATOR_KINDS = ("pressure", "force", "torque", "motion")
 PROFILE_KEYS = {"revolute": (("angle", "angle"), ("torque", "moment")),
                 "prismatic": (("position", "length"), ("force", "force"))}
 EXPRESSION_FIELD = {"revolute": "torque", "prismatic": "force"}
-SHAPE_TYPES = ("circle", "segment", "ellipse")
-CONVEX_SHAPE_TYPES = ("circle", "ellipse")  # what a contact's `shape` may name
+SHAPE_TYPES = ("circle", "segment", "ellipse", "polygon")
+CONVEX_SHAPE_TYPES = ("circle", "ellipse", "polygon")  # what a contact's `shape` may name
+# A polygon's corner is a left turn when cross(in, out) > this x perimeter^2 (the kernel's
+# Model build applies the same bound).
+POLYGON_TURN_TOLERANCE = 1e-12
 
 # A unit that depends on the joint a field belongs to: (revolute joint's, prismatic joint's).
 JointUnit = Tuple[str, str]
@@ -229,12 +232,17 @@ SECTIONS: Tuple[Section, ...] = (
                                                               exclusive_minimum=True, required=True),
         Field("semi_axes", VEC2, "length", required=True, doc="[a, b], each > 0"),
         Field("angle", NUMBER, "angle", default=0.0, doc="of the a axis in the body frame"),
-        Field("a", VEC2, "length", required=True), Field("b", VEC2, "length", required=True)),
+        Field("a", VEC2, "length", required=True), Field("b", VEC2, "length", required=True),
+        Field("vertices", LIST, "length", required=True,
+              doc="[[x, y], ...]: >= 3, convex, counter-clockwise, in the body frame"),
+        Field("corner_radius", NUMBER, "length", minimum=0, default=0.0,
+              doc="the polygon grown by a disc of this radius (rounded corners)")),
         variants={"circle": ("type", "body", "centre", "radius"), "segment": ("type", "body", "a", "b"),
-                  "ellipse": ("type", "body", "centre", "semi_axes", "angle")}),
+                  "ellipse": ("type", "body", "centre", "semi_axes", "angle"),
+                  "polygon": ("type", "body", "vertices", "corner_radius")}),
     Section("contact_law", _law_fields()),
     Section("contacts.<name>", (Field("circle", STRING, doc="a circle; or `shape`"),
-                                Field("shape", STRING, doc="a circle or an ellipse; or `circle`"),
+                                Field("shape", STRING, doc="a circle, an ellipse or a polygon; or `circle`"),
                                 Field("segment", STRING, doc="on another body; or `pad`"),
                                 Field("pad", STRING, doc="a circle on another body; or `segment`"))
             + _law_fields()),

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Dict
+from typing import Any, Dict, Tuple
 
 from . import limits
 from .actuators import MOTION_PROFILE
 from .field_reading import read_field, read_fields, unit_of
-from .fields import CONVEX_SHAPE_TYPES, SHAPE_TYPES, section
+from .fields import CONVEX_SHAPE_TYPES, POLYGON_TURN_TOLERANCE, SHAPE_TYPES, section
 from .joint_stops import joint_stop
 from .reader import FieldReader
 from .spring_profiles import read_spring_table
@@ -215,7 +215,7 @@ def read_shapes(r, table, bodies) -> Dict[str, RShape]:
         path = f"shapes.{name}"
         st = r.table(st, path)
         kind = r.string(st, "type", path, SHAPE_TYPES)
-        v = read_fields(r, st, path, _SHAPE, variant=kind, skip=("type",))
+        v = read_fields(r, st, path, _SHAPE, variant=kind, skip=("type", "vertices"))
         body = v["body"]
         if body not in bodies:
             raise r.error(f"{path}.body", f"unknown body '{body}'")
@@ -227,12 +227,41 @@ def read_shapes(r, table, bodies) -> Dict[str, RShape]:
                 if not x > 0.0:
                     raise r.error(f"{path}.semi_axes", f"semi-axis {'ab'[i]} must be > 0 (got {x:g} m)")
             out[name] = RShape(name, kind, body, v["centre"], semi_axes=semi, angle=v["angle"])
+        elif kind == "polygon":
+            vertices = _polygon_vertices(r, st, path)
+            mean = (sum(p[0] for p in vertices) / len(vertices), sum(p[1] for p in vertices) / len(vertices))
+            out[name] = RShape(name, kind, body, mean, vertices=vertices, radius=v["corner_radius"])
         else:
             a, b = v["a"], v["b"]
             if a == b:
                 raise r.error(f"{path}.b", "segment of zero length")
             out[name] = RShape(name, kind, body, a, b)
     return out
+
+
+def _polygon_vertices(r, st, path) -> Tuple[Tuple[float, float], ...]:
+    """A polygon's vertices: >= 3 [x, y] points, each corner a strict left turn (convex,
+    counter-clockwise), the first offending vertex named."""
+    raw = st.get("vertices")
+    if not isinstance(raw, list):
+        raise r.error(f"{path}.vertices", "expected a list of [x, y] points")
+    if len(raw) < 3:
+        raise r.error(f"{path}.vertices", f"a polygon needs at least 3 vertices (got {len(raw)})")
+    v = [r.vec2_value(p, f"{path}.vertices[{i}]", "length") for i, p in enumerate(raw)]
+    m = len(v)
+    perimeter = sum(math.dist(v[i], v[(i + 1) % m]) for i in range(m))
+    turned = 0.0
+    for i in range(m):
+        a = (v[i][0] - v[i - 1][0], v[i][1] - v[i - 1][1])
+        b = (v[(i + 1) % m][0] - v[i][0], v[(i + 1) % m][1] - v[i][1])
+        turn = a[0] * b[1] - a[1] * b[0]
+        if not turn > POLYGON_TURN_TOLERANCE * perimeter**2:
+            why = "a right turn (clockwise order, or a dent)" if turn < 0 else "no turn (a straight corner or a repeat)"
+            raise r.error(f"{path}.vertices[{i}]", f"{why}: the vertices must form a convex polygon, counter-clockwise")
+        turned += math.atan2(turn, a[0] * b[0] + a[1] * b[1])
+    if turned > 2.0 * math.pi + 1e-9:
+        raise r.error(f"{path}.vertices", "the vertices wind round more than once: not a convex polygon")
+    return tuple(v)
 
 
 # the law's fields in the order they are read: the exponent before the stiffness, whose unit depends on it

@@ -112,20 +112,37 @@ class RShape:
     name: str
     type: str
     body: str
-    a: Tuple[float, float]
+    a: Tuple[float, float]  # a circle's or an ellipse's centre, a polygon's vertices' mean; a segment's end A
     b: Tuple[float, float] = (0.0, 0.0)
-    radius: float = 0.0
+    radius: float = 0.0  # circles; polygons: the corner radius, m
     semi_axes: Tuple[float, float] = (0.0, 0.0)  # ellipses: (a, b), m
     angle: float = 0.0  # ellipses: the a axis in the body frame, rad
+    vertices: Tuple[Tuple[float, float], ...] = ()  # polygons: convex, counter-clockwise, m
+
+    @property
+    def turns_its_contacts(self) -> bool:
+        """Whether the shape's angle moves its contacts (its normal forces miss its centre): an
+        ellipse whose axes differ, a polygon."""
+        return self.type == "polygon" or (self.type == "ellipse" and self.semi_axes[0] != self.semi_axes[1])
 
     @property
     def size(self) -> float:
-        """How big a convex shape is (m): a circle's radius, an ellipse's smaller semi-axis."""
+        """How big a convex shape is (m): a circle's radius, an ellipse's smaller semi-axis, a
+        polygon's corner radius plus the distance of its centre to its nearest edge's line."""
+        if self.type == "polygon":
+            c, v, m = self.a, self.vertices, len(self.vertices)
+            inner = min(((v[(i + 1) % m][0] - v[i][0]) * (c[1] - v[i][1])
+                         - (v[(i + 1) % m][1] - v[i][1]) * (c[0] - v[i][0])) / math.dist(v[i], v[(i + 1) % m])
+                        for i in range(m))
+            return self.radius + inner
         return min(self.semi_axes) if self.type == "ellipse" else self.radius
 
     @property
     def extent(self) -> float:
         """The largest distance (m) of a convex shape's boundary from its centre."""
+        if self.type == "polygon":
+            c = self.a
+            return self.radius + max(math.dist(c, v) for v in self.vertices)
         return max(self.semi_axes) if self.type == "ellipse" else self.radius
 
 

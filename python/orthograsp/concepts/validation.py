@@ -59,11 +59,10 @@ def _check_fixed(rc: Resolved) -> None:
             raise _error(rc, path, f"'{ref}' is not 'body.x', 'body.y' or 'body.phi'")
         if body not in rc.bodies or body == "ground":
             raise _error(rc, path, f"unknown moving body '{body}'")
-        turning = [s.name for s in rc.shapes.values()
-                   if s.body == body and s.type == "ellipse" and s.semi_axes[0] != s.semi_axes[1]]
+        turning = [s for s in rc.shapes.values() if s.body == body and s.turns_its_contacts]
         if comp == "phi" and turning:  # its spin moves its contacts: it is part of the equilibrium
-            raise _error(rc, path, f"body '{body}' carries the ellipse '{turning[0]}', whose angle changes its "
-                                   f"contacts: its angle cannot be fixed")
+            raise _error(rc, path, f"body '{body}' carries the {turning[0].type} '{turning[0].name}', whose angle "
+                                   f"changes its contacts: its angle cannot be fixed")
 
 
 def _joints_of(rc: Resolved, body: str) -> List[str]:

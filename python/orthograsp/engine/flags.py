@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import _core
 from ..concepts import Built
+from ..concepts.fields import CONVEX_SHAPE_TYPES
 from .metrics import EquilibriumChecks, GraspMetrics
 from .result import Flag, FlagKind
 
@@ -85,7 +86,7 @@ def indentation_flags(built: Built, metrics: Optional[GraspMetrics]) -> List[Fla
     if metrics is None:
         return []
     rc = built.rc
-    radii = {s.name: s.size for s in rc.shapes.values() if s.type in ("circle", "ellipse")}  # an ellipse: its b
+    radii = {s.name: s.size for s in rc.shapes.values() if s.type in CONVEX_SHAPE_TYPES}  # RShape.size
     out = []
     for c in metrics.contacts:
         r = radii.get(rc.contacts[c["element"]].circle, math.nan)

@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import _core
 from ..concepts import Built
+from ..concepts.fields import CONVEX_SHAPE_TYPES
 from ..concepts.validation import coordinate_index
 from .flags import joints_at_limits
 from .no_grasp_cause import NoGraspCause
@@ -56,7 +57,7 @@ def _squeezed_out(built: Built, minima) -> bool:
     place where the object was, so the object had to leave. (Where the object is untouched
     its position is neutral and says nothing: the test is on the hand.)"""
     radii = [s.size for s in built.rc.shapes.values()
-             if s.body == built.rc.roles.object and s.type in ("circle", "ellipse")]
+             if s.body == built.rc.roles.object and s.type in CONVEX_SHAPE_TYPES]
     if not radii or any(mn.grasp.touching for mn in minima):
         return False
     ix = coordinate_index(built.model, f"{built.rc.roles.object}.x")

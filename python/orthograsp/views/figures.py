@@ -16,7 +16,7 @@ from matplotlib.patches import Circle, Ellipse, Polygon
 from .. import _core
 from ..concepts.planar import rotation
 from .colours import ROLE_COLOURS, body_colour
-from .scene import body_frame  # one body-frame rule for every drawing
+from .scene import body_frame, rounded_polygon_outline  # one body-frame rule for every drawing
 
 __all__ = ["draw_configuration", "save_configuration", "ROLE_COLOURS", "body_colour", "body_frame"]
 
@@ -31,7 +31,9 @@ def _extent(rc, model, q, obj: str) -> np.ndarray:
     for sh in rc.shapes.values():
         o, a = body_frame(rc, model, q, sh.body)
         c = o + rotation(a) @ np.asarray(sh.a)
-        if sh.type in ("circle", "ellipse"):
+        if sh.type == "polygon":
+            pts += list(o + rounded_polygon_outline(np.asarray(sh.vertices) @ rotation(a).T, sh.radius))
+        elif sh.type in ("circle", "ellipse"):
             pts += [c - sh.extent, c + sh.extent]
         else:
             pts += [c, o + rotation(a) @ np.asarray(sh.b)]
@@ -70,7 +72,10 @@ def draw_configuration(ax, built, q, contacts: Optional[Sequence[Dict]] = None, 
         else:
             c = (o + rotation(a) @ np.asarray(sh.a)) * k
             col = body_colour(rc.bodies[sh.body]) if sh.body != obj or rc.bodies[obj].colour else ROLE_COLOURS["object"]
-            if sh.type == "ellipse":
+            if sh.type == "polygon":
+                outline = rounded_polygon_outline((o + np.asarray(sh.vertices) @ rotation(a).T) * k, sh.radius * k)
+                ax.add_patch(Polygon(outline, closed=True, facecolor=col, edgecolor="#08519c", alpha=0.5, zorder=1))
+            elif sh.type == "ellipse":
                 ax.add_patch(Ellipse(c, 2 * sh.semi_axes[0] * k, 2 * sh.semi_axes[1] * k,
                                      angle=float(np.degrees(a + sh.angle)), facecolor=col, edgecolor="#08519c",
                                      alpha=0.5, zorder=1))

@@ -17,7 +17,8 @@ from ..concepts.planar import rotation
 from ..engine import STATIC_TIME
 from .colours import ROLE_COLOURS, body_colour
 
-__all__ = ["BodyShape", "JointMark", "SegmentShape", "ObjectCircle", "ObjectEllipse", "PadCircle", "ForceArrow",
+__all__ = ["BodyShape", "JointMark", "SegmentShape", "ObjectCircle", "ObjectEllipse", "ObjectPolygon",
+           "PadCircle", "rounded_polygon_outline", "ForceArrow",
            "Scene", "state_scene",
            "body_frame", "body_role", "outline_world", "configuration_extent", "scene_extent"]
 
@@ -67,6 +68,40 @@ class ObjectEllipse:
         return self.centre + local @ rotation(self.angle).T
 
 
+def rounded_polygon_outline(vertices: np.ndarray, corner_radius: float, per_corner: int = 12) -> np.ndarray:
+    """(m, 2): the boundary of the convex polygon `vertices` (counter-clockwise) grown by a
+    disc of `corner_radius`: at each vertex an arc between its edges' outward normals."""
+    v = np.asarray(vertices, dtype=float)
+    if corner_radius <= 0.0:
+        return v
+    out = []
+    for i in range(len(v)):
+        e_in, e_out = v[i] - v[i - 1], v[(i + 1) % len(v)] - v[i]
+        a0 = np.arctan2(-e_in[0], e_in[1])  # the outward normal of a counter-clockwise edge
+        a1 = np.arctan2(-e_out[0], e_out[1])
+        a1 = a1 + 2.0 * np.pi if a1 < a0 else a1
+        t = np.linspace(a0, a1, per_corner)
+        out.append(v[i] + corner_radius * np.stack([np.cos(t), np.sin(t)], axis=1))
+    return np.concatenate(out)
+
+
+@dataclass(frozen=True)
+class ObjectPolygon:
+    """A rounded convex polygon (an object's shape)."""
+    name: str
+    body: str
+    vertices: np.ndarray  # (m, 2) mm, world, counter-clockwise
+    corner_radius: float  # mm
+
+    @property
+    def centre(self) -> np.ndarray:
+        return self.vertices.mean(axis=0)
+
+    def outline(self) -> np.ndarray:
+        """(k, 2) mm, world: points around the rounded boundary."""
+        return rounded_polygon_outline(self.vertices, self.corner_radius)
+
+
 @dataclass(frozen=True)
 class PadCircle:
     """A circle on the hand or the orthosis that an object's shape meets (a contact's pad)."""
@@ -89,7 +124,7 @@ class ForceArrow:
 class Scene:
     bodies: List[BodyShape] = field(default_factory=list)
     joints: List[JointMark] = field(default_factory=list)
-    shapes: List[Union[SegmentShape, ObjectCircle, ObjectEllipse, PadCircle]] = field(default_factory=list)  # concept order
+    shapes: List[Union[SegmentShape, ObjectCircle, ObjectEllipse, ObjectPolygon, PadCircle]] = field(default_factory=list)  # concept order
     contact_arrows: List[ForceArrow] = field(default_factory=list)
     interface_arrows: List[ForceArrow] = field(default_factory=list)
 
@@ -135,7 +170,10 @@ def configuration_extent(built, q, margin_mm: float = 8.0, interfaces: Optional[
             pts += list(outline_world(rc, model, q, name))
     for sh in rc.shapes.values():
         o, a = body_frame(rc, model, q, sh.body)
-        if sh.type in ("circle", "ellipse"):
+        if sh.type == "polygon":
+            pts += list((o + np.asarray(sh.vertices) @ rotation(a).T) * 1e3 + [[sh.radius * 1e3, sh.radius * 1e3]])
+            pts += list((o + np.asarray(sh.vertices) @ rotation(a).T) * 1e3 - [[sh.radius * 1e3, sh.radius * 1e3]])
+        elif sh.type in ("circle", "ellipse"):
             c = (o + rotation(a) @ np.asarray(sh.a)) * 1e3
             r = sh.extent * 1e3
             pts += [c + [r, r], c - [r, r]]
@@ -172,6 +210,9 @@ def state_scene(built, q, t: float = STATIC_TIME, v=None, onset=None,
         elif sh.type == "ellipse":
             scene.shapes.append(ObjectEllipse(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
                                               (sh.semi_axes[0] * 1e3, sh.semi_axes[1] * 1e3), a + sh.angle))
+        elif sh.type == "polygon":
+            scene.shapes.append(ObjectPolygon(sname, sh.body, (o + np.asarray(sh.vertices) @ rotation(a).T) * 1e3,
+                                              sh.radius * 1e3))
         elif sh.body == obj:
             scene.shapes.append(ObjectCircle(sname, sh.body, (o + rotation(a) @ np.asarray(sh.a)) * 1e3,
                                              sh.radius * 1e3))
@@ -207,6 +248,8 @@ def scene_extent(scene: Scene, force_scale_mm_per_N: float, margin_mm: float = 8
             pts += [sh.a, sh.b]
         elif isinstance(sh, ObjectEllipse):
             pts += [sh.centre + max(sh.semi_axes), sh.centre - max(sh.semi_axes)]
+        elif isinstance(sh, ObjectPolygon):
+            pts += list(sh.outline())
         else:
             pts += [sh.centre + sh.radius, sh.centre - sh.radius]
     for a in scene.contact_arrows + scene.interface_arrows:

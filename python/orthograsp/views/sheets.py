@@ -19,7 +19,7 @@ from matplotlib.patches import Circle, Polygon
 
 from ..engine import STATIC_TIME
 from .colours import ROLE_COLOURS
-from .scene import ObjectEllipse, PadCircle, SegmentShape, body_role, configuration_extent, outline_world, state_scene
+from .scene import ObjectEllipse, ObjectPolygon, PadCircle, SegmentShape, body_role, configuration_extent, outline_world, state_scene
 
 __all__ = ["configuration_extent", "draw_state", "hand_outlines", "save_state", "series_sheets", "SHEET_SHAPE"]
 
@@ -57,7 +57,7 @@ def draw_state(ax, built, q, t: float = STATIC_TIME, v=None, onset=None, force_s
             ax.plot([sh.a[0], sh.b[0]], [sh.a[1], sh.b[1]], "-", color="#8c564b", lw=1.2, zorder=3)
         elif isinstance(sh, PadCircle):
             ax.add_patch(Circle(sh.centre, sh.radius, facecolor="none", edgecolor="#8c564b", lw=1.2, zorder=3))
-        elif draw_object and isinstance(sh, ObjectEllipse):
+        elif draw_object and isinstance(sh, (ObjectEllipse, ObjectPolygon)):
             ax.add_patch(Polygon(sh.outline(), closed=True, facecolor=ROLE_COLOURS["object"], edgecolor="#08519c",
                                  alpha=0.5, zorder=1))
         elif draw_object:

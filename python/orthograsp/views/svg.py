@@ -13,7 +13,7 @@ from typing import Iterable, Optional, Sequence
 
 import numpy as np
 
-from .scene import ObjectCircle, ObjectEllipse, PadCircle, Scene, SegmentShape, scene_extent
+from .scene import ObjectCircle, ObjectEllipse, ObjectPolygon, PadCircle, Scene, SegmentShape, scene_extent
 
 __all__ = ["scene_group", "scene_svg", "CONTACT_COLOUR", "SKIN_COLOUR"]
 
@@ -51,6 +51,9 @@ def scene_group(scene: Scene, force_scale_mm_per_N: float = 0.5, at_limit: Itera
             parts.append(f'<ellipse {_attr(data_kind="object", data_name=sh.name)} cx="{cx:.4f}" cy="{cy:.4f}" '
                          f'rx="{sh.semi_axes[0]:.4f}" ry="{sh.semi_axes[1]:.4f}" '
                          f'transform="rotate({-math.degrees(sh.angle):.4f} {cx:.4f} {cy:.4f})" class="object"/>')
+        elif isinstance(sh, ObjectPolygon):  # the rounded outline, sampled
+            pts = " ".join(_xy(p) for p in sh.outline())
+            parts.append(f'<polygon {_attr(data_kind="object", data_name=sh.name)} points="{pts}" class="object"/>')
     for body in scene.bodies:
         pts = " ".join(_xy(p) for p in body.points)
         tag = "polygon" if len(body.points) >= 3 else "polyline"
