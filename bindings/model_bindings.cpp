@@ -414,13 +414,15 @@ void bind_model(py::module_& m) {
       .def(
           "add_polygon",
           [](ModelSpec& s, const std::string& name, const std::string& body,
-             const std::vector<std::vector<double>>& vertices, double corner_radius) {
+             const Eigen::MatrixXd& vertices, double corner_radius) {
+            if (vertices.cols() != 2 && vertices.size() != 0)
+              throw py::value_error("polygon '" + name + "': vertices must be rows [x, y] (got " +
+                                    std::to_string(vertices.cols()) + " columns)");
             ShapeSpec sh;
             sh.name = name;
             sh.body = body;
             sh.type = ShapeType::Polygon;
-            for (size_t i = 0; i < vertices.size(); ++i)
-              sh.vertices.push_back(vec2(vertices[i], "polygon '" + name + "' vertex " + std::to_string(i)));
+            for (Eigen::Index i = 0; i < vertices.rows(); ++i) sh.vertices.emplace_back(vertices(i, 0), vertices(i, 1));
             sh.corner_radius = corner_radius;
             s.shapes.push_back(sh);
           },

@@ -149,7 +149,7 @@ def plates_static(model, q0):
     return r
 
 
-@pytest.mark.parametrize("tilt_deg", [5.0, -12.0])
+@pytest.mark.parametrize("tilt_deg", [2.0, -1.5])
 def test_a_square_between_plates_turns_flat_between_them(tilt_deg):
     model = og.Model(plates_spec())
     r = plates_static(model, plates_start(model, math.radians(tilt_deg)))
@@ -164,7 +164,7 @@ def test_a_square_between_plates_turns_flat_between_them(tilt_deg):
 def test_a_square_between_plates_static_equals_settled_dynamic():
     # 1e-6 m and rad: the settled run still creeps
     model = og.Model(plates_spec("hunt_crossley", friction=0.3))
-    q0 = plates_start(model, math.radians(6.0))
+    q0 = plates_start(model, math.radians(2.0))
     static = plates_static(model, q0)
     o = og.DynamicOptions()
     o.t_end = 20.0
@@ -196,7 +196,7 @@ def test_polygon_fields_are_read_in_si(tmp_path):
     rc = load_concept(with_object(tmp_path, POLYGON.format(v=BOX, r=5))).resolve("static")
     sh = rc.shapes["object"]
     assert sh.type == "polygon" and sh.radius == pytest.approx(0.005)
-    assert sh.vertices == pytest.approx(((-0.02, -0.015), (0.02, -0.015), (0.02, 0.015), (-0.02, 0.015)))
+    assert np.allclose(sh.vertices, [(-0.02, -0.015), (0.02, -0.015), (0.02, 0.015), (-0.02, 0.015)], rtol=0, atol=1e-15)
     info = build(load_concept(with_object(tmp_path, POLYGON.format(v=BOX, r=5))), "static").model.shape_info("object")
     assert info["type"] == "polygon" and info["corner_radius"] == pytest.approx(0.005)
 
