@@ -224,3 +224,20 @@ def test_a_polygons_angle_cannot_be_fixed(tmp_path):
     with pytest.raises(ConceptError) as err:
         build(load_concept(path), "static")
     assert err.value.path == "static.fixed[0]" and "polygon 'object'" in err.value.reason
+
+
+def test_pictures_draw_the_rounded_polygon_turned_with_its_body(tmp_path):
+    # the outline is the polygon grown by its corner radius: every point at distance r from
+    # the turned rectangle (1e-9 mm), in the scene and in the design page's SVG
+    from orthograsp.views.scene import ObjectPolygon, state_scene
+    from orthograsp.views.svg import scene_group
+    built = build(load_concept(with_object(tmp_path, POLYGON.format(v=BOX, r=5))), "static")
+    q = np.array(built.q0, dtype=float)
+    i = built.model.coordinate_index("object")
+    q[i + 2] = 0.5
+    (poly,) = [sh for sh in state_scene(built, q).shapes if isinstance(sh, ObjectPolygon)]
+    c, s = math.cos(0.5), math.sin(0.5)
+    local = (poly.outline() - poly.centre) @ np.array([[c, -s], [s, c]])  # back in the body frame, mm
+    outside = np.maximum(np.abs(local) - [20.0, 15.0], 0.0)
+    assert np.allclose(np.hypot(outside[:, 0], outside[:, 1]), 5.0, atol=1e-9)
+    assert '<polygon data-kind="object" data-name="object"' in scene_group(state_scene(built, q))
