@@ -158,13 +158,15 @@ VectorXd StaticProblem::coordinates(const VectorXd& x) const {
 }
 
 double StaticProblem::objective(const VectorXd& x) const {
-  return potential_energy(model_, kStaticTime, coordinates(x)) / energy_scale_;
+  const double f = potential_energy(model_, kStaticTime, coordinates(x)) / energy_scale_;
+  return load_work_.size() ? f - load_work_.dot(x) : f;
 }
 
 VectorXd StaticProblem::objective_gradient(const VectorXd& x) const {
   const VectorXd g = potential_gradient(model_, kStaticTime, coordinates(x));
   VectorXd r(num_variables());
   for (int v = 0; v < num_variables(); ++v) r[v] = g[free_[v]] * coordinate_scale_[free_[v]] / energy_scale_;
+  if (load_work_.size()) r -= load_work_;
   return r;
 }
 

@@ -103,6 +103,14 @@ TEST(StaticProblemDerivatives, ScaledProblemDerivativesMatchFiniteDifferences) {
     CHECK(ej <= 1e-6) << "equality Jacobian" + where + ": " + std::to_string(ej);
     const double ei = rel(p.inequality_jacobian(x), jacobian([&](const VectorXd& y) { return p.inequalities(y); }, x));
     CHECK(ei <= 1e-6) << "inequality Jacobian" + where + ": " + std::to_string(ei);
+    // With a constant load's work in the objective (the escape force's warm solves).
+    StaticProblem loaded(m, q, {cd + 2}, 1e-3, 0.01);
+    loaded.set_load_work(VectorXd::LinSpaced(loaded.num_variables(), 0.3, -0.2));
+    const double ew = rel(loaded.objective_gradient(x).transpose(),
+                          jacobian([&](const VectorXd& y) { return VectorXd::Constant(1, loaded.objective(y)); }, x));
+    CHECK(ew <= 1e-6) << "objective gradient with a load's work" + where + ": " + std::to_string(ew);
+    CHECK(rel(loaded.objective_gradient(x) - p.objective_gradient(x),
+              -VectorXd::LinSpaced(loaded.num_variables(), 0.3, -0.2)) <= 1e-12);
     // Hessian of the Lagrangian sigma f + lambda.g + mu.h against FD of its gradient.
     const double sigma = 0.7;
     const VectorXd lambda = VectorXd::LinSpaced(p.num_equalities(), -1.0, 1.5);

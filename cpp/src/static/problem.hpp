@@ -38,6 +38,10 @@ class StaticProblem {
 
   double objective(const VectorXd& x) const;
   VectorXd objective_gradient(const VectorXd& x) const;
+  // A constant generalized force w on the variables (scaled, as the gradient): the
+  // objective becomes f(x) - w.x, its Hessian unchanged (a load held fixed while solving).
+  // Empty (the default): no such term.
+  void set_load_work(const VectorXd& w) { load_work_ = w; }
   VectorXd equalities(const VectorXd& x) const;
   MatrixXd equality_jacobian(const VectorXd& x) const;  // dense, m x n_free
   VectorXd inequalities(const VectorXd& x) const;
@@ -63,6 +67,7 @@ class StaticProblem {
   std::vector<int> free_;
   VectorXd coordinate_scale_, equality_scale_, inequality_scale_, lower_, upper_;
   double energy_scale_;
+  VectorXd load_work_;
   std::vector<std::pair<int, int>> jacobian_structure_, hessian_structure_;
 };
 
