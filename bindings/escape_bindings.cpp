@@ -19,7 +19,7 @@ namespace orthograsp_bindings {
 namespace {
 
 constexpr EscapeEnd kEscapeEnds[] = {EscapeEnd::Fold, EscapeEnd::ContactsLost, EscapeEnd::ForceCap,
-                                     EscapeEnd::NotHeld, EscapeEnd::StepLimit};
+                                     EscapeEnd::NotHeld, EscapeEnd::StepLimit, EscapeEnd::Unconfirmed};
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -46,7 +46,11 @@ void bind_escape(py::module_& m) {
       .def_field("EscapeOptions", "initial_step", &EscapeOptions::initial_step, "N; <= 0: 0.05 F_hold")
       .def_field("EscapeOptions", "force_cap", &EscapeOptions::force_cap, "N; <= 0: 20 F_hold")
       .def_field("EscapeOptions", "max_steps", &EscapeOptions::max_steps, "corrections per direction")
-      .def_field("EscapeOptions", "max_newton_iterations", &EscapeOptions::max_newton_iterations, "per correction");
+      .def_field("EscapeOptions", "max_newton_iterations", &EscapeOptions::max_newton_iterations, "per correction")
+      .def_field("EscapeOptions", "confirm_iterations", &EscapeOptions::confirm_iterations,
+                 "of the warm solve that confirms a fold")
+      .def_field("EscapeOptions", "nearby_distance", &EscapeOptions::nearby_distance,
+                 "m: a held state beyond a candidate fold within this resumes the path");
 
   py::class_<EscapePathPoint>(m, "EscapePathPoint", "One accepted point of the load path.")
       .def_readonly("force", &EscapePathPoint::force, "N")
@@ -57,13 +61,15 @@ void bind_escape(py::module_& m) {
       .def_readonly("direction", &EscapeResult::direction, "rad, counter-clockwise from world +x")
       .def_readonly("escape_force", &EscapeResult::escape_force, "N, the last load that holds")
       .def_readonly("upper_force", &EscapeResult::upper_force, "N, the first load that does not")
+      .def_readonly("held_force", &EscapeResult::held_force, "N, the last load that holds (also when not located)")
       .def_property_readonly("end", [end_class](const EscapeResult& r) { return end_class(escape_end_name(r.end)); })
       .def_readonly("reason", &EscapeResult::reason)
       .def_readonly("q", &EscapeResult::q)
       .def_readonly("path", &EscapeResult::path)
       .def_readonly("corrections", &EscapeResult::corrections)
       .def_readonly("newton_iterations", &EscapeResult::newton_iterations)
-      .def_readonly("rejected", &EscapeResult::rejected);
+      .def_readonly("rejected", &EscapeResult::rejected)
+      .def_readonly("confirmations", &EscapeResult::confirmations);
 
   py::class_<LoadEquilibrium>(m, "LoadEquilibrium", "The equilibrium under a fixed escape load (one correction).")
       .def_readonly("converged", &LoadEquilibrium::converged)

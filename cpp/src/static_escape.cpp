@@ -4,7 +4,8 @@
 // a stable equilibrium whose grasp holds by the rule (the load counted in its net force).
 // Steps double while the corrector needs few iterations; the first step that does not hold
 // brackets the end, which bisection on F narrows to the relative tolerance, always from
-// the last point that holds.
+// the last point that holds. A fold so located is checked by a warm static solve beyond it
+// (look_beyond) before it is reported.
 #include "orthograsp/escape.hpp"
 
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "message_text.hpp"
 #include "orthograsp/static_time.hpp"
+#include "static/backends.hpp"
 #include "static/load_corrector.hpp"
 #include "static/loaded_grasp.hpp"
 
@@ -26,6 +28,7 @@ struct Context {
   const Model& model;
   const StaticOptions& options;
   StaticProblem problem;
+  StaticProblem loaded;  // the same problem with the escape load's work in it, for the warm solves
   Eigen::Vector2d direction;
   LoadCorrector corrector;
 
@@ -34,6 +37,7 @@ struct Context {
         options(o),
         problem(m, q, o.fixed_coordinates, o.length_scale,
                 o.energy_scale > 0.0 ? o.energy_scale : reference_energy(m, q, o.length_scale)),
+        loaded(m, q, o.fixed_coordinates, o.length_scale, problem.energy_scale()),
         direction(std::cos(theta), std::sin(theta)),
         corrector(problem, options, direction) {}
 
@@ -125,6 +129,70 @@ EscapePathPoint path_point(const Context& ctx, const LoadPoint& p) {
   return {p.force, p.min_eigenvalue, ctx.grasp(p).hold_force};
 }
 
+// What a warm static solve at a load just beyond a candidate fold found.
+enum class Beyond {
+  GivesWay,    // no held state near: the fold is confirmed
+  HeldNearby,  // a stable state that holds, within nearby_distance: the path goes on from it
+  Unknown,     // the solve stopped near the last state without converging: nothing confirmed
+};
+
+// The object's centre displacement (m) between two points of the path.
+double object_moved(const Context& ctx, const VectorXd& a, const VectorXd& b) {
+  const int c = ctx.model.bodies()[ctx.model.grasp_indices().object].coordinate;
+  return (ctx.problem.coordinates(a).segment<2>(c) - ctx.problem.coordinates(b).segment<2>(c)).norm();
+}
+
+// The dense Newton (shifted reduced Hessian, trust region: it descends the energy with the
+// load where the corrector's plain Newton needs a positive definite Hessian along its
+// working set) at `force` from the tangent's prediction off `held`. A converged state is
+// corrected once more by the corrector, for its working set, eigenvalue and tangent.
+Beyond look_beyond(Context& ctx, const LoadPoint& held, double force, const EscapeOptions& e, LoadPoint& next,
+                   std::string& found, EscapeResult& r) {
+  ++r.confirmations;
+  ctx.loaded.set_load_work(force * ctx.corrector.load_gradient());
+  BackendSettings s;
+  s.tolerance = ctx.options.tolerance;
+  s.constraint_tolerance = 1e-2 * ctx.options.constraint_tolerance / ctx.options.length_scale;
+  s.max_iterations = e.confirm_iterations;
+  s.max_wall_time = ctx.options.max_wall_time;
+  const BackendOutcome o = solve_with_newton(ctx.loaded, held.x + (force - held.force) * held.tangent, s);
+  r.newton_iterations += o.iterations;
+  const double moved = o.x.allFinite() ? object_moved(ctx, o.x, held.x) : std::numeric_limits<double>::infinity();
+  const std::string far = significant(1e3 * moved) + " mm";
+  if (moved > e.nearby_distance) {
+    // Converged far off: another configuration, which may itself hold (the object snaps into it).
+    LoadPoint there = held;
+    there.x = o.x;
+    there.force = force;
+    const bool holds_there = o.backend_success && ctx.grasp(there).holds;
+    found = !o.backend_success ? "a warm solve at " + significant(force) + " N runs " + far + " away (" + o.message + ")"
+            : holds_there      ? "a warm solve at " + significant(force) + " N snaps to a held state " + far + " away"
+                               : "a warm solve at " + significant(force) + " N ends " + far +
+                                " away, in a state that does not hold";
+    return Beyond::GivesWay;
+  }
+  if (!o.backend_success) {
+    found = "a warm solve at " + significant(force) + " N stopped " + far + " from the last state (" + o.message + ")";
+    return Beyond::Unknown;
+  }
+  next = held;
+  next.x = o.x;
+  next.side = ctx.corrector.working_set(o.x);
+  ++r.corrections;
+  const Correction c = ctx.corrector.correct(force, next, e.max_newton_iterations, r.newton_iterations);
+  if (c == Correction::Converged && stable(next, ctx.options) && ctx.grasp(next).holds &&
+      object_moved(ctx, next.x, held.x) <= e.nearby_distance)
+    return Beyond::HeldNearby;
+  const GraspEvaluation g = ctx.grasp(next);
+  found = c != Correction::Converged  ? "a warm solve at " + significant(force) + " N converges " + far +
+                                           " away, where the corrector does not"
+          : !stable(next, ctx.options) ? "the state a warm solve at " + significant(force) + " N finds " + far +
+                                           " away is not a stable equilibrium"
+                                       : "the state a warm solve at " + significant(force) + " N finds " + far +
+                                           " away does not hold: " + g.explanation;
+  return c == Correction::Converged ? Beyond::GivesWay : Beyond::Unknown;
+}
+
 }  // namespace
 
 const char* escape_end_name(EscapeEnd e) {
@@ -134,6 +202,7 @@ const char* escape_end_name(EscapeEnd e) {
     case EscapeEnd::ForceCap: return "force_cap";
     case EscapeEnd::NotHeld: return "not_held";
     case EscapeEnd::StepLimit: return "step_limit";
+    case EscapeEnd::Unconfirmed: return "unconfirmed";
   }
   return "?";
 }
@@ -142,7 +211,7 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
                           const EscapeOptions& escape) {
   check_arguments(model, options, q, direction);
   check_options(escape);
-  const Context ctx(model, options, q, direction);
+  Context ctx(model, options, q, direction);
   EscapeResult r;
   r.direction = direction;
   LoadPoint held;
@@ -155,7 +224,7 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
   const GraspEvaluation g0 = c0 == Correction::Converged ? ctx.grasp(held) : GraspEvaluation{};
   if (c0 != Correction::Converged || !stable(held, options) || !g0.holds) {
     r.end = EscapeEnd::NotHeld;
-    r.escape_force = 0.0;
+    r.escape_force = r.held_force = 0.0;
     r.upper_force = 0.0;
     r.q = ctx.problem.coordinates(held.x);
     r.reason = c0 != Correction::Converged ? "the start is not an equilibrium the corrector reaches"
@@ -182,13 +251,16 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
   double upper = 0.0;            // the first load that does not hold (0: none yet)
   bool confirmed = false;        // ... seen from within the tolerance below it
   Trial upper_kind = Trial::Holds;
+  bool beyond_checked = false;   // a fold at `upper` was looked beyond
+  Beyond beyond_kind = Beyond::Unknown;
+  std::string beyond_found;      // what the warm solve beyond it found
   const auto close = [&](double f) { return f - held.force <= escape.relative_tolerance * f; };
   while (r.corrections < escape.max_steps) {
     double target;
     if (upper == 0.0) {
       if (held.force >= cap) {
         r.end = EscapeEnd::ForceCap;
-        r.escape_force = r.upper_force = cap;
+        r.escape_force = r.held_force = r.upper_force = cap;
         r.q = ctx.problem.coordinates(held.x);
         r.reason = "still held at the force cap " + significant(cap) + " N";
         return r;
@@ -198,6 +270,23 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
       target = 0.5 * (held.force + upper);
     } else if (!confirmed) {
       target = upper;
+    } else if (upper_kind == Trial::Fold && !beyond_checked) {
+      // A fold located: a warm solve at the first load that does not hold tells a real one
+      // from a corrector stopped at a non-smooth point of a path that goes on.
+      beyond_checked = true;
+      LoadPoint next;
+      const Beyond b = look_beyond(ctx, held, upper, escape, next, beyond_found, r);
+      if (b == Beyond::HeldNearby) {
+        const double from = held.force;
+        held = next;
+        r.path.push_back(path_point(ctx, held));
+        step = std::max(2.0 * (upper - from), escape.relative_tolerance * upper);
+        upper = 0.0;
+        confirmed = beyond_checked = false;
+        continue;
+      }
+      beyond_kind = b;
+      break;
     } else {
       break;
     }
@@ -221,10 +310,10 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
       beyond = seen;
     }
   }
-  r.escape_force = held.force;
+  r.held_force = held.force;
   r.upper_force = upper;
   r.q = ctx.problem.coordinates(held.x);
-  if (upper == 0.0 || !confirmed) {
+  if (upper == 0.0 || !confirmed || (upper_kind == Trial::Fold && !beyond_checked)) {
     r.end = EscapeEnd::StepLimit;
     r.reason = "the end was not located within " + std::to_string(escape.max_steps) + " corrections (held at " +
                significant(held.force) + " N)";
@@ -234,11 +323,16 @@ EscapeResult escape_force(const Model& model, const StaticOptions& options, cons
   if (upper_kind == Trial::ContactsLost) {
     r.end = EscapeEnd::ContactsLost;
     r.reason = "contacts lost beyond " + where + ": " + beyond.explanation;
-  } else {
+  } else if (beyond_kind == Beyond::GivesWay) {
     r.end = EscapeEnd::Fold;  // (the rule's explanation at the first load that fails is not a reason here)
-    r.reason = "fold beyond " + where + ": no stable equilibrium nearby (smallest reduced-Hessian eigenvalue " +
+    r.reason = "fold beyond " + where + ": " + beyond_found + " (smallest reduced-Hessian eigenvalue " +
                significant(held.min_eigenvalue) + " at the last load that holds)";
+  } else {
+    r.end = EscapeEnd::Unconfirmed;
+    r.reason = "held at " + where + ", the end beyond not confirmed: " + beyond_found;
+    return r;
   }
+  r.escape_force = held.force;
   return r;
 }
 

@@ -387,6 +387,7 @@ class EscapeEnd(enum.StrEnum):
     FORCE_CAP = "force_cap"          # still held at force_cap: the escape force is at least that
     NOT_HELD = "not_held"            # the start does not hold the object
     STEP_LIMIT = "step_limit"        # max_steps corrections used before the end was located
+    UNCONFIRMED = "unconfirmed"      # stopped, but the warm solve beyond could not tell a fold
 
 class EscapeOptions:
     relative_tolerance: float  # bracket of the end, relative to the load (1e-3)
@@ -394,6 +395,8 @@ class EscapeOptions:
     force_cap: float           # N; <= 0: 20 F_hold of the start
     max_steps: int             # corrections per direction (400)
     max_newton_iterations: int  # per correction (12)
+    confirm_iterations: int     # of the warm solve that confirms a fold (60)
+    nearby_distance: float      # m, a held state beyond a candidate fold within this resumes (1e-3)
     def __init__(self) -> None: ...
 
 class EscapePathPoint:
@@ -403,8 +406,9 @@ class EscapePathPoint:
 
 class EscapeResult:
     direction: float     # rad, counter-clockwise from world +x
-    escape_force: float  # N, the last load that holds
+    escape_force: float  # N, the last load that holds (nan: step_limit, unconfirmed)
     upper_force: float   # N, the first that does not
+    held_force: float    # N, the last load that holds, also when the end is not located
     end: EscapeEnd
     reason: str
     q: Array             # the state at escape_force
@@ -412,6 +416,7 @@ class EscapeResult:
     corrections: int
     newton_iterations: int
     rejected: int
+    confirmations: int   # warm solves beyond a candidate fold
 
 class LoadEquilibrium:
     converged: bool

@@ -3,7 +3,13 @@
 // equilibrium followed in F, until the grasp stops holding. What ended it is a fold of the
 // equilibrium path (no stable equilibrium nearby beyond F: the reduced Hessian's smallest
 // eigenvalue goes through zero) or the grasp rule's verdict (a required group loses its
-// last contact above the rule's threshold: the object leaves).
+// last contact above the rule's threshold: the object leaves). A fold is confirmed by a warm
+// static solve (the dense Newton with its shifted Hessian) at the first load that does not
+// hold, from the last state that does: a stable held state within nearby_distance resumes
+// the continuation (the corrector had stopped at a contact opening or a segment's end, not
+// at the end of the grasp); a state that does not hold or lies farther confirms the fold;
+// neither (the solve stops near without converging) leaves the end unconfirmed, and no
+// escape force is reported for it.
 //
 // Method (static_escape.cpp): natural-parameter continuation in F with a tangent predictor
 // (dq/dF from the KKT matrix) and a Newton corrector on the equilibrium equations with the
@@ -30,9 +36,11 @@ enum class EscapeEnd {
   ForceCap,      // still held at force_cap: the escape force is at least that
   NotHeld,       // the start does not hold the object (or is not a stable equilibrium)
   StepLimit,     // max_steps corrections used before the end was located
+  Unconfirmed,   // the continuation stopped, but the warm solve beyond could not tell a fold
 };
 
-const char* escape_end_name(EscapeEnd e);  // "fold", "contacts_lost", "force_cap", "not_held", "step_limit"
+// "fold", "contacts_lost", "force_cap", "not_held", "step_limit", "unconfirmed"
+const char* escape_end_name(EscapeEnd e);
 
 struct EscapeOptions {
   double relative_tolerance = 1e-3;  // bracket of the end: (upper - escape_force) <= this x upper
@@ -40,6 +48,8 @@ struct EscapeOptions {
   double force_cap = 0.0;            // N; <= 0: 20 x F_hold of the start
   int max_steps = 400;               // corrections per direction (accepted and rejected)
   int max_newton_iterations = 12;    // per correction
+  int confirm_iterations = 60;       // of the warm solve that confirms a fold
+  double nearby_distance = 1e-3;     // m: a held state beyond the end within this (object's centre) resumes
 };
 
 // One accepted point of the path.
@@ -51,13 +61,16 @@ struct EscapePathPoint {
 
 struct EscapeResult {
   double direction = 0.0;     // rad
-  double escape_force = std::numeric_limits<double>::quiet_NaN();  // N: the last load that holds
+  // N: the last load that holds (StepLimit, Unconfirmed: NaN, not located; see held_force)
+  double escape_force = std::numeric_limits<double>::quiet_NaN();
+  double held_force = std::numeric_limits<double>::quiet_NaN();    // N: the last load that holds, always
   double upper_force = std::numeric_limits<double>::quiet_NaN();   // N: the first that does not (cap: the cap)
   EscapeEnd end = EscapeEnd::NotHeld;
   std::string reason;
   Eigen::VectorXd q;          // the state at escape_force
   std::vector<EscapePathPoint> path;
   int corrections = 0, newton_iterations = 0, rejected = 0;
+  int confirmations = 0;      // warm solves beyond a candidate fold (resumed ones included)
 };
 
 // The equilibrium under a fixed load (F along direction), followed from q's load-free
