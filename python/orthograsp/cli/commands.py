@@ -269,8 +269,9 @@ def _cmd_solve(args) -> int:
         if sens is not None:
             print(_format_sensitivities(sens))
         if escape is not None:
-            print(f"escape force: min {escape.F_escape_min_N:.4g} N at {escape.F_escape_min_direction_deg:g} deg "
-                  f"({len(escape.directions)} directions)")
+            weakest = (f"min {escape.F_escape_min_N:.4g} N at {escape.F_escape_min_direction_deg:g} deg"
+                       if escape.F_escape_min_N is not None else f"min withheld: {escape.withheld_because}")
+            print(f"escape force: {weakest} ({len(escape.directions)} directions)")
     if not res.success:
         print(f"orthograsp: solver failure: {res.status}: {res.reason}", file=sys.stderr)
         return 1

@@ -55,8 +55,10 @@ def _cmd_escape(args) -> int:
     except ValueError as exc:
         raise CliError(str(exc)) from None
     for d in polar.directions:
-        print(f"{d.direction_deg:8.3f} deg  F_escape {d.F_escape_N:10.4g} N  {d.end}")
-    print(f"F_escape_min {polar.F_escape_min_N:.4g} N at {polar.F_escape_min_direction_deg:g} deg "
-          f"(F_hold {polar.F_hold_N:.4g} N; {polar.time_s:.3f} s)")
+        force = f"{d.F_escape_N:10.4g} N" if d.F_escape_N is not None else f"withheld (held to {d.F_held_N:.4g} N)"
+        print(f"{d.direction_deg:8.3f} deg  F_escape {force}  {d.end}")
+    weakest = (f"{polar.F_escape_min_N:.4g} N at {polar.F_escape_min_direction_deg:g} deg"
+               if polar.F_escape_min_N is not None else f"withheld: {polar.withheld_because}")
+    print(f"F_escape_min {weakest} (F_hold {polar.F_hold_N:.4g} N; {polar.time_s:.3f} s)")
     print(f"written: {args.out}/escape.csv, {args.out}/escape.json, {args.out}/escape.png")
     return 0

@@ -6,7 +6,10 @@ quasi-statically and the equilibrium followed in F by the kernel's continuation
 (``_core.escape_polar``: tangent predictor, Newton corrector, bisection at the end; see
 docs/holding.md) until the grasp stops holding: a fold of the path or a required group
 losing its last contact. What ended it is the kernel's ``EscapeEnd`` (a StrEnum: ``fold``,
-``contacts_lost``, ``force_cap``, ``not_held``, ``step_limit``).
+``contacts_lost``, ``force_cap``, ``not_held``, ``step_limit``, ``unconfirmed``). A fold is
+reported only once a warm static solve beyond it finds no held state nearby; an end that is
+not located (``step_limit``) or not confirmed (``unconfirmed``) has no escape force, only the
+last load seen to hold.
 """
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ from .options import static_options
 from .result import CaseResult, json_number
 
 __all__ = ["EscapeDirection", "EscapePolar", "ESCAPE_COLUMNS", "ESCAPE_METRICS", "ROW_DIRECTIONS", "direction_grid",
-           "escape_polar", "escape_cells", "optional_metric_cells", "EscapeEnd"]
+           "escape_polar", "escape_cells", "optional_metric_cells", "EscapeEnd", "WITHHELD_ENDS"]
 
 EscapeEnd = _core.EscapeEnd
 ESCAPE_COLUMNS = ("direction_deg", "F_escape_N", "end")  # one row per direction (escape.csv)
@@ -29,14 +32,20 @@ ESCAPE_METRICS = OPTIONAL_METRICS["escape"]  # per case: F_escape_min_N, F_escap
 ROW_DIRECTIONS = 36  # directions behind a row's escape metrics (sweep, compare): every 10 degrees
 
 
+WITHHELD_ENDS = (EscapeEnd.STEP_LIMIT, EscapeEnd.UNCONFIRMED)  # ends with no escape force
+
+
 @dataclass(frozen=True)
 class EscapeDirection:
     direction_deg: float
-    F_escape_N: float  # the last load that holds (force_cap: held at the cap, so at least this)
+    # The last load that holds (force_cap: held at the cap, so at least this); None where the
+    # end is withheld (WITHHELD_ENDS): not located, or not confirmed.
+    F_escape_N: Optional[float]
     end: "_core.EscapeEnd"
     reason: str
     corrections: int
     newton_iterations: int
+    F_held_N: float = math.nan  # the last load seen to hold, also where the end is withheld
 
     def row(self) -> Dict[str, Any]:
         return {"direction_deg": self.direction_deg, "F_escape_N": self.F_escape_N, "end": self.end}
@@ -51,25 +60,52 @@ class EscapePolar:
     time_s: float  # wall time of the continuation, all directions
 
     @property
-    def weakest(self) -> EscapeDirection:
-        return min(self.directions, key=lambda d: d.F_escape_N)
+    def located_weakest(self) -> Optional[EscapeDirection]:
+        """The weakest direction among those with an escape force (None: none has one)."""
+        located = [d for d in self.directions if d.F_escape_N is not None]
+        return min(located, key=lambda d: d.F_escape_N) if located else None
 
     @property
-    def F_escape_min_N(self) -> float:
-        return self.weakest.F_escape_N
+    def withheld_because(self) -> Optional[str]:
+        """Why the polar's smallest escape force is withheld, None when it stands. A withheld
+        direction holds at least to its last load seen to hold, so the smallest located force
+        stands when every withheld direction held beyond it; otherwise the smallest might be
+        in a withheld direction."""
+        w = self.located_weakest
+        below = [d for d in self.directions if d.F_escape_N is None and (w is None or d.F_held_N < w.F_escape_N)]
+        if not below:
+            return None if w is not None else "no direction has an escape force"
+        d = below[0]
+        return (f"the end at {d.direction_deg:g} deg is {d.end} after holding to {d.F_held_N:.4g} N, below the "
+                f"smallest escape force located" + (f" ({w.F_escape_N:.4g} N)" if w is not None else ""))
 
     @property
-    def F_escape_min_direction_deg(self) -> float:
-        return self.weakest.direction_deg
+    def weakest(self) -> Optional[EscapeDirection]:
+        """The weakest direction, None when the smallest escape force is withheld."""
+        return None if self.withheld_because else self.located_weakest
 
-    def metrics(self) -> Dict[str, float]:
+    @property
+    def F_escape_min_N(self) -> Optional[float]:
+        w = self.weakest
+        return None if w is None else w.F_escape_N
+
+    @property
+    def F_escape_min_direction_deg(self) -> Optional[float]:
+        w = self.weakest
+        return None if w is None else w.direction_deg
+
+    def metrics(self) -> Dict[str, Optional[float]]:
         return {"F_escape_min_N": self.F_escape_min_N, "F_escape_min_direction_deg": self.F_escape_min_direction_deg}
 
     def to_json(self) -> Dict[str, Any]:
+        why = self.withheld_because
         return {**{k: json_number(v) for k, v in self.metrics().items()},
+                **({"F_escape_min_withheld_because": why} if why else {}),
                 "F_hold_N": json_number(self.F_hold_N), "time_s": self.time_s,
-                "directions": [{**{k: json_number(v) if isinstance(v, float) else str(v) for k, v in d.row().items()},
-                                "reason": d.reason} for d in self.directions]}
+                "directions": [{"direction_deg": d.direction_deg, "F_escape_N": json_number(d.F_escape_N),
+                                "end": str(d.end), "reason": d.reason,
+                                **({"F_held_N": json_number(d.F_held_N)} if d.F_escape_N is None else {})}
+                               for d in self.directions]}
 
 
 def direction_grid(count: int) -> List[float]:
@@ -81,10 +117,11 @@ def direction_grid(count: int) -> List[float]:
 
 def escape_polar(case: CaseResult, directions_deg: Sequence[float], *,
                  static_overrides: Optional[Mapping[str, Any]] = None, force_cap_N: Optional[float] = None,
-                 relative_tolerance: Optional[float] = None) -> EscapePolar:
+                 relative_tolerance: Optional[float] = None, confirm_iterations: Optional[int] = None) -> EscapePolar:
     """The escape force of the solved static `case` in each direction (degrees). Raises
     ValueError for a case that is not a static grasp (no grasp to continue from) or a
-    direction that is not finite."""
+    direction that is not finite. `confirm_iterations`: of the warm solve that confirms a
+    fold (the kernel's default when None)."""
     if case.model != "static" or case.built is None:
         raise ValueError("escape force: needs a case of the static model")
     if not case.success or case.q is None:
@@ -100,12 +137,15 @@ def escape_polar(case: CaseResult, directions_deg: Sequence[float], *,
         opts.force_cap = float(force_cap_N)
     if relative_tolerance is not None:
         opts.relative_tolerance = float(relative_tolerance)
+    if confirm_iterations is not None:
+        opts.confirm_iterations = int(confirm_iterations)
     options = static_options(case.built, static_overrides, continuation=False)
     t0 = time.perf_counter()
     results = _core.escape_polar(case.built.model, options, case.q, [math.radians(d) for d in degrees], opts)
     wall = time.perf_counter() - t0
-    out = tuple(EscapeDirection(d, float(r.escape_force), r.end, r.reason, int(r.corrections),
-                                int(r.newton_iterations)) for d, r in zip(degrees, results))
+    out = tuple(EscapeDirection(d, None if r.end in WITHHELD_ENDS else float(r.escape_force), r.end, r.reason,
+                                int(r.corrections), int(r.newton_iterations), float(r.held_force))
+                for d, r in zip(degrees, results))
     return EscapePolar(out, float(case.grasp["hold_force_N"]) if case.grasp else math.nan, wall)
 
 

@@ -35,8 +35,9 @@ def draw_escape_polar(ax, case, polar) -> None:
     x0, x1 = ax.get_xlim()
     y0, y1 = ax.get_ylim()
     inner = 0.5 * max(x1 - x0, y1 - y0) * 0.55  # the curve starts outside most of the hand
-    forces = np.array([d.F_escape_N for d in polar.directions])
-    capped = np.array([d.end == EscapeEnd.FORCE_CAP for d in polar.directions])
+    # A withheld direction is drawn at the last load seen to hold, as an open marker.
+    forces = np.array([d.F_escape_N if d.F_escape_N is not None else d.F_held_N for d in polar.directions])
+    capped = np.array([d.end == EscapeEnd.FORCE_CAP or d.F_escape_N is None for d in polar.directions])
     # A logarithmic scale from half the weakest force to the largest: escape forces span
     # decades round a grasp (weak sideways, strong into the palm).
     positive = forces[forces > 0]
@@ -61,11 +62,12 @@ def draw_escape_polar(ax, case, polar) -> None:
         ax.text(centre[0] + r * math.cos(math.radians(80)), centre[1] + r * math.sin(math.radians(80)),
                 f"{level:g} N", fontsize=6.5, color="0.35", zorder=9)
     weak = polar.weakest
-    a = math.radians(weak.direction_deg)
-    r = float(at(weak.F_escape_N))
-    ax.annotate(f"weakest: {weak.F_escape_N:.3g} N at {weak.direction_deg:g}°", xy=centre + r * np.array(
-        [math.cos(a), math.sin(a)]), xytext=centre + (inner + 1.25 * span) * np.array([math.cos(a), math.sin(a)]),
-        fontsize=7.5, color=POLAR_COLOUR, ha="center", arrowprops={"arrowstyle": "-|>", "color": POLAR_COLOUR})
+    if weak is not None:
+        a = math.radians(weak.direction_deg)
+        r = float(at(weak.F_escape_N))
+        ax.annotate(f"weakest: {weak.F_escape_N:.3g} N at {weak.direction_deg:g}°", xy=centre + r * np.array(
+            [math.cos(a), math.sin(a)]), xytext=centre + (inner + 1.25 * span) * np.array([math.cos(a), math.sin(a)]),
+            fontsize=7.5, color=POLAR_COLOUR, ha="center", arrowprops={"arrowstyle": "-|>", "color": POLAR_COLOUR})
     lim = inner + 1.35 * span
     ax.set_xlim(min(x0, centre[0] - lim), max(x1, centre[0] + lim))
     ax.set_ylim(min(y0, centre[1] - lim), max(y1, centre[1] + lim))
