@@ -55,9 +55,11 @@ def main() -> None:
     ends = {}
     for d in polar.directions:
         ends[str(d.end)] = ends.get(str(d.end), 0) + 1
-    print(f"ends: {ends}; F_escape_min {polar.F_escape_min_N:.4g} N at {polar.F_escape_min_direction_deg:g} deg")
+    weakest = (f"{polar.F_escape_min_N:.4g} N at {polar.F_escape_min_direction_deg:g} deg"
+               if polar.F_escape_min_N is not None else f"withheld ({polar.withheld_because})")
+    print(f"ends: {ends}; F_escape_min {weakest}")
     if a.cases:
-        print("\nL_T_mm D_obj_mm  F_hold_N  F_escape_min_N  direction_deg  end  polar_s")
+        print("\nL_T_mm D_obj_mm  F_hold_N  F_escape_min_N  direction_deg  end  polar_s  ends")
         for lt in (40.0, 50.0, 60.0):
             for dob in (60.0, 67.5, 75.0):
                 c = evaluate(load_concept("exemplary", {"L_T_mm": lt, "D_obj_mm": dob}), "static")
@@ -66,8 +68,14 @@ def main() -> None:
                     continue
                 p = escape_polar(c, dirs)
                 w = p.weakest
+                if w is None:
+                    print(f"{lt:6g} {dob:8g}  {c.metrics.F_hold_N:8.4g}  withheld: {p.withheld_because}")
+                    continue
+                ends = {}
+                for d in p.directions:
+                    ends[str(d.end)] = ends.get(str(d.end), 0) + 1
                 print(f"{lt:6g} {dob:8g}  {c.metrics.F_hold_N:8.4g}  {w.F_escape_N:14.4g}  {w.direction_deg:13g}  "
-                      f"{w.end}  {p.time_s:.3f}")
+                      f"{w.end}  {p.time_s:.3f}  {ends}")
 
 
 if __name__ == "__main__":
