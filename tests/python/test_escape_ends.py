@@ -106,3 +106,14 @@ def test_escape_csv_leaves_a_withheld_force_empty(tmp_path, exemplary):
     with open(tmp_path / "e.csv") as fh:
         (row,) = list(csv.DictReader(fh))
     assert row["F_escape_N"] == "" and row["end"] == "unconfirmed"
+
+
+def test_the_figure_draws_a_withheld_polar(tmp_path, exemplary):
+    from orthograsp.views.backend import use_agg
+    from orthograsp.views.escape_figure import save_escape_polar
+
+    use_agg()
+    polar = escape_polar(exemplary, [0.0, 90.0, 340.0], confirm_iterations=1)
+    assert polar.F_escape_min_N is None
+    save_escape_polar(exemplary, polar, tmp_path / "e.png")
+    assert (tmp_path / "e.png").stat().st_size > 1000

@@ -1,7 +1,8 @@
 """The escape polar: the escape force per pull direction drawn round the object, the grasp
 in the middle (the configuration drawing of views/sheets.py). A point of the curve lies in
 its pull direction from the object's centre, farther out the larger the escape force (log scale);
-rings mark force levels. Directions still held at the force cap are hollow markers."""
+rings mark force levels. Directions still held at the force cap, and those whose end is
+withheld (drawn at the last load seen to hold), are hollow markers."""
 from __future__ import annotations
 
 import math
@@ -80,9 +81,11 @@ def save_escape_polar(case, polar, path, title: str = "", dpi: int = 110) -> Non
     ax.set_ylabel("y [mm]", fontsize=8)
     if title:
         ax.set_title(title, fontsize=9)
+    withheld = any(d.F_escape_N is None for d in polar.directions)
     fig.text(0.5, 0.01, "escape force of a pull on the object's centre (frictionless, quasi-static), drawn in its "
                         "pull direction,\nfarther out the larger (log scale, rings in N); hollow: still held at the "
-                        "force cap", ha="center", fontsize=6.5)
+                        "force cap" + (", or no end confirmed (at the last load seen to hold)" if withheld else ""),
+             ha="center", fontsize=6.5)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
