@@ -184,13 +184,16 @@ Beyond look_beyond(Context& ctx, const LoadPoint& held, double force, const Esca
       object_moved(ctx, next.x, held.x) <= e.nearby_distance)
     return Beyond::HeldNearby;
   const GraspEvaluation g = ctx.grasp(next);
-  found = c != Correction::Converged  ? "a warm solve at " + significant(force) + " N converges " + far +
-                                           " away, where the corrector does not"
-          : !stable(next, ctx.options) ? "the state a warm solve at " + significant(force) + " N finds " + far +
-                                           " away is not a stable equilibrium"
-                                       : "the state a warm solve at " + significant(force) + " N finds " + far +
-                                           " away does not hold: " + g.explanation;
-  return c == Correction::Converged ? Beyond::GivesWay : Beyond::Unknown;
+  const std::string at = "the state a warm solve at " + significant(force) + " N finds " + far + " away";
+  if (c != Correction::Converged) {
+    found = at + " is one the corrector does not converge at";
+    return Beyond::Unknown;
+  }
+  found = !stable(next, ctx.options) ? at + " is not a stable equilibrium"
+          : !g.holds                 ? at + " does not hold: " + g.explanation
+                                     : at + " moves " + significant(1e3 * object_moved(ctx, next.x, held.x)) +
+                                         " mm once corrected";
+  return Beyond::GivesWay;
 }
 
 }  // namespace
