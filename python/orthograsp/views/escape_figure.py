@@ -1,7 +1,8 @@
 """The escape polar: the escape force per pull direction drawn round the object, the grasp
 in the middle (the configuration drawing of views/sheets.py). A point of the curve lies in
 its pull direction from the object's centre, farther out the larger the escape force (log scale);
-rings mark force levels. Directions still held at the force cap are hollow markers."""
+rings mark force levels. Directions still held at the force cap, and those whose end is
+withheld (drawn at the last load seen to hold), are hollow markers."""
 from __future__ import annotations
 
 import math
@@ -35,8 +36,9 @@ def draw_escape_polar(ax, case, polar) -> None:
     x0, x1 = ax.get_xlim()
     y0, y1 = ax.get_ylim()
     inner = 0.5 * max(x1 - x0, y1 - y0) * 0.55  # the curve starts outside most of the hand
-    forces = np.array([d.F_escape_N for d in polar.directions])
-    capped = np.array([d.end == EscapeEnd.FORCE_CAP for d in polar.directions])
+    # A withheld direction is drawn at the last load seen to hold, as an open marker.
+    forces = np.array([d.F_escape_N if d.F_escape_N is not None else d.F_held_N for d in polar.directions])
+    capped = np.array([d.end == EscapeEnd.FORCE_CAP or d.F_escape_N is None for d in polar.directions])
     # A logarithmic scale from half the weakest force to the largest: escape forces span
     # decades round a grasp (weak sideways, strong into the palm).
     positive = forces[forces > 0]
@@ -61,11 +63,12 @@ def draw_escape_polar(ax, case, polar) -> None:
         ax.text(centre[0] + r * math.cos(math.radians(80)), centre[1] + r * math.sin(math.radians(80)),
                 f"{level:g} N", fontsize=6.5, color="0.35", zorder=9)
     weak = polar.weakest
-    a = math.radians(weak.direction_deg)
-    r = float(at(weak.F_escape_N))
-    ax.annotate(f"weakest: {weak.F_escape_N:.3g} N at {weak.direction_deg:g}°", xy=centre + r * np.array(
-        [math.cos(a), math.sin(a)]), xytext=centre + (inner + 1.25 * span) * np.array([math.cos(a), math.sin(a)]),
-        fontsize=7.5, color=POLAR_COLOUR, ha="center", arrowprops={"arrowstyle": "-|>", "color": POLAR_COLOUR})
+    if weak is not None:
+        a = math.radians(weak.direction_deg)
+        r = float(at(weak.F_escape_N))
+        ax.annotate(f"weakest: {weak.F_escape_N:.3g} N at {weak.direction_deg:g}°", xy=centre + r * np.array(
+            [math.cos(a), math.sin(a)]), xytext=centre + (inner + 1.25 * span) * np.array([math.cos(a), math.sin(a)]),
+            fontsize=7.5, color=POLAR_COLOUR, ha="center", arrowprops={"arrowstyle": "-|>", "color": POLAR_COLOUR})
     lim = inner + 1.35 * span
     ax.set_xlim(min(x0, centre[0] - lim), max(x1, centre[0] + lim))
     ax.set_ylim(min(y0, centre[1] - lim), max(y1, centre[1] + lim))
@@ -78,9 +81,11 @@ def save_escape_polar(case, polar, path, title: str = "", dpi: int = 110) -> Non
     ax.set_ylabel("y [mm]", fontsize=8)
     if title:
         ax.set_title(title, fontsize=9)
+    withheld = any(d.F_escape_N is None for d in polar.directions)
     fig.text(0.5, 0.01, "escape force of a pull on the object's centre (frictionless, quasi-static), drawn in its "
                         "pull direction,\nfarther out the larger (log scale, rings in N); hollow: still held at the "
-                        "force cap", ha="center", fontsize=6.5)
+                        "force cap" + (", or no end confirmed (at the last load seen to hold)" if withheld else ""),
+             ha="center", fontsize=6.5)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
